@@ -1,0 +1,36 @@
+# The two commands of a fresh clone: `make demo` and `make test`.
+# Each installs what is missing (Debian 12, apt), configures a Release build in build/,
+# builds with -j2 and runs.
+
+BUILD_DIR ?= build
+JOBS ?= 2
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build test demo bench format clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release --log-level=WARNING $(CMAKE_FLAGS)
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j$(JOBS)
+
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
+
+demo: build
+	@echo "== ekfslam info on the sample dataset the build generated =="
+	@$(BUILD_DIR)/apps/ekfslam info $(BUILD_DIR)/demo/sample
+
+bench: build
+	@$(BUILD_DIR)/bench/bench_core
+
+format:
+	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	@rm -rf $(BUILD_DIR)

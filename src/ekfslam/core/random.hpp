@@ -1,0 +1,36 @@
+#pragma once
+// The seeded random source. Every random draw in ekfslam comes from one of these,
+// created from an explicit seed and passed by reference: no globals, no clock seeds.
+
+#include <cstddef>
+#include <cstdint>
+#include <random>
+
+#include "ekfslam/core/types.hpp"
+
+namespace ekfslam::core {
+
+class RandomSource {
+ public:
+  explicit RandomSource(std::uint64_t seed) : engine_(seed) {}
+
+  /// Uniform in [0, 1).
+  double uniform();
+  /// Uniform in [lo, hi).
+  double uniform(double lo, double hi);
+  /// Uniform integer in [0, n); n must be > 0.
+  std::size_t uniform_index(std::size_t n);
+  /// Gaussian with the given mean and standard deviation.
+  double normal(double mean = 0.0, double stddev = 1.0);
+  /// Three independent standard-normal draws scaled by stddev.
+  Vec3 normal_vec3(double stddev = 1.0);
+  /// A new independent source seeded from this one (for sub-tasks that need their own).
+  RandomSource split();
+
+  std::mt19937_64& engine() { return engine_; }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+}  // namespace ekfslam::core

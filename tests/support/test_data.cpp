@@ -1,0 +1,48 @@
+#include "support/test_data.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <system_error>
+
+namespace ekfslam::test {
+
+std::optional<std::filesystem::path> shared_data_dir() {
+  const char* env = std::getenv("EKFSLAM_DATA_DIR");
+  std::filesystem::path dir = env ? env : EKFSLAM_DEFAULT_DATA_DIR;
+  std::error_code ec;
+  if (std::filesystem::is_directory(dir, ec)) {
+    return dir;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::filesystem::path> shared_data(const std::string& relative) {
+  const auto dir = shared_data_dir();
+  if (!dir) {
+    return std::nullopt;
+  }
+  std::error_code ec;
+  const auto p = *dir / relative;
+  if (std::filesystem::exists(p, ec)) {
+    return p;
+  }
+  return std::nullopt;
+}
+
+ScratchDir::ScratchDir(const std::string& name) {
+  // Unique per process and per call; names are not random draws of any estimator.
+  static int counter = 0;
+  path_ =
+      std::filesystem::temp_directory_path() /
+      ("ekfslam_test_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+}  // namespace ekfslam::test
