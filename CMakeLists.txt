@@ -14,7 +14,7 @@ set(EKFSLAM_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data"
     CACHE PATH "Recorded sequences read by tests and benchmarks (read in place, never copied)")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -23,6 +23,7 @@ find_package(Boost 1.74 REQUIRED)
 include(cmake/EkfslamTargets.cmake)
 
 add_subdirectory(src/ekfslam)
+add_subdirectory(apps)
 
 if(EKFSLAM_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -30,3 +31,4 @@ if(EKFSLAM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(bench)

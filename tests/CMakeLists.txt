@@ -7,3 +7,6 @@ ekfslam_set_warnings(ekfslam_test_support)
 
 add_subdirectory(core)
 add_subdirectory(camera)
+add_subdirectory(io)
+add_subdirectory(config)
+add_subdirectory(apps)

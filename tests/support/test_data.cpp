@@ -1,8 +1,9 @@
 #include "support/test_data.hpp"
 
-#include <unistd.h>
+#include <stdlib.h>  // mkdtemp
 
 #include <cstdlib>
+#include <stdexcept>
 #include <system_error>
 
 namespace ekfslam::test {
@@ -31,13 +32,12 @@ std::optional<std::filesystem::path> shared_data(const std::string& relative) {
 }
 
 ScratchDir::ScratchDir(const std::string& name) {
-  // Unique per process and per call; names are not random draws of any estimator.
-  static int counter = 0;
-  path_ =
-      std::filesystem::temp_directory_path() /
-      ("ekfslam_test_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  std::filesystem::remove_all(path_);
-  std::filesystem::create_directories(path_);
+  std::string pattern =
+      (std::filesystem::temp_directory_path() / ("ekfslam_test_" + name + "_XXXXXX")).string();
+  if (::mkdtemp(pattern.data()) == nullptr) {
+    throw std::runtime_error("ScratchDir: cannot create a folder from " + pattern);
+  }
+  path_ = pattern;
 }
 
 ScratchDir::~ScratchDir() {

@@ -14,8 +14,8 @@ std::optional<std::filesystem::path> shared_data_dir();
 /// `shared_data_dir()/relative` when it exists, else std::nullopt.
 std::optional<std::filesystem::path> shared_data(const std::string& relative);
 
-/// A fresh empty folder under the system temp dir, unique to this test, removed at exit
-/// of the scope that owns it.
+/// A fresh empty folder under the system temp dir (mkdtemp), removed with everything in it
+/// when the owner goes out of scope.
 class ScratchDir {
  public:
   explicit ScratchDir(const std::string& name);

@@ -1,0 +1,3 @@
+ekfslam_add_module(config
+  SOURCES config.cpp
+  DEPS ekfslam::io yaml-cpp)

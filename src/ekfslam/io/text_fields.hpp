@@ -1,0 +1,29 @@
+#pragma once
+// Small helpers shared by the text-format readers and writers of io/: splitting a line
+// into whitespace-separated fields, locale-independent number parsing and shortest
+// round-trip number formatting.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ekfslam::io {
+
+/// The whitespace-separated (space, tab, CR) fields of a line.
+std::vector<std::string_view> split_fields(std::string_view line);
+
+/// The line without leading and trailing whitespace (space, tab, CR, LF).
+std::string_view trim(std::string_view text);
+
+/// Parses the whole field as a double ("nan" and "inf" included); std::nullopt otherwise.
+std::optional<double> parse_double(std::string_view field);
+
+/// The shortest decimal text that reads back as exactly `value` (std::to_chars).
+std::string format_double(double value);
+
+/// "file:line", for error messages.
+std::string file_line(const std::filesystem::path& file, std::size_t line_number);
+
+}  // namespace ekfslam::io

@@ -1,0 +1,137 @@
+// The command line as a user meets it: exit codes and messages of the `ekfslam` binary.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "ekfslam/io/tof_folder_writer.hpp"
+#include "support/test_data.hpp"
+
+namespace ekfslam {
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string command = std::string(EKFSLAM_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) {
+    return r;
+  }
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
+    r.output.append(buffer.data(), n);
+  }
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "info")) << r.output;
+  EXPECT_TRUE(contains(r.output, "config")) << r.output;
+  EXPECT_EQ(run("info --help").exit_code, 0);
+  EXPECT_EQ(run("config --help").exit_code, 0);
+}
+
+TEST(Cli, NoOrUnknownSubcommandIsAnError) {
+  EXPECT_NE(run("").exit_code, 0);
+  const Result r = run("fly");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "fly")) << r.output;
+}
+
+TEST(Cli, InfoOnAMissingPathSaysSo) {
+  const Result r = run("info /nonexistent/ekfslam/dataset");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "error")) << r.output;
+  EXPECT_TRUE(contains(r.output, "/nonexistent/ekfslam/dataset")) << r.output;
+}
+
+TEST(Cli, InfoOnAFolderOfNoKnownFormatListsTheFormats) {
+  test::ScratchDir dir("cli_unknown");
+  std::ofstream(dir.path() / "notes.txt") << "nothing here\n";
+  const Result r = run("info " + dir.path().string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "tum")) << r.output;
+  EXPECT_TRUE(contains(r.output, "sr4000")) << r.output;
+}
+
+TEST(Cli, InfoPrintsTheFactsOfAToFFolder) {
+  test::ScratchDir dir("cli_info");
+  camera::CameraIntrinsics K;
+  K.width = 8;
+  K.height = 6;
+  K.fx = K.fy = 10.0;
+  K.cx = 3.5;
+  K.cy = 2.5;
+  std::vector<io::Frame> frames;
+  io::Trajectory truth;
+  for (int k = 0; k < 3; ++k) {
+    io::Frame f{camera::PinholeCamera(K)};
+    f.timestamp = 0.5 * k;
+    f.intensity = cv::Mat(K.height, K.width, CV_16UC1, cv::Scalar(1000));
+    f.range = cv::Mat(K.height, K.width, CV_32FC1, cv::Scalar(2.0));
+    frames.push_back(f);
+    core::Pose T;
+    T.t = Vec3(0.0, 0.0, 1.5 * k);
+    truth.push_back({f.timestamp, T});
+  }
+  const auto data = dir.path() / "tof";
+  io::write_tof_folder(data, K, camera::RangeType::radial, frames, truth);
+
+  const Result r = run("info " + data.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "tof-folder")) << r.output;
+  EXPECT_TRUE(contains(r.output, "frames:       3")) << r.output;
+  EXPECT_TRUE(contains(r.output, "8 x 6")) << r.output;
+  EXPECT_TRUE(contains(r.output, "duration 1.000 s")) << r.output;
+  EXPECT_TRUE(contains(r.output, "path length 3.000 m")) << r.output;
+}
+
+TEST(Cli, WrongOptionValuesAreRejectedByName) {
+  test::ScratchDir dir("cli_badopt");
+  const Result fmt = run("info " + dir.path().string() + " --format kinect");
+  EXPECT_NE(fmt.exit_code, 0);
+  EXPECT_TRUE(contains(fmt.output, "--format")) << fmt.output;
+  const Result scale = run("info " + dir.path().string() + " --depth-scale -3");
+  EXPECT_NE(scale.exit_code, 0);
+  EXPECT_TRUE(contains(scale.output, "--depth-scale")) << scale.output;
+}
+
+TEST(Cli, ConfigDumpReadsBackAndBadKeysAreNamed) {
+  const Result dump = run("config --dump");
+  ASSERT_EQ(dump.exit_code, 0) << dump.output;
+  EXPECT_TRUE(contains(dump.output, "dataset:")) << dump.output;
+
+  test::ScratchDir dir("cli_config");
+  const auto path = dir.path() / "dumped.yaml";
+  std::ofstream(path) << dump.output;
+  const Result again = run("config --dump --config " + path.string());
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(again.output, dump.output);
+
+  const auto bad = dir.path() / "bad.yaml";
+  std::ofstream(bad) << "dataset:\n  scale: 3\n";
+  const Result r = run("config --dump --config " + bad.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "dataset.scale")) << r.output;
+}
+
+}  // namespace
+}  // namespace ekfslam

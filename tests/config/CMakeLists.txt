@@ -1,0 +1,1 @@
+ekfslam_add_test(test_config SOURCES test_config.cpp DEPS ekfslam::config)

@@ -1,0 +1,80 @@
+#include "ekfslam/config/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "ekfslam/core/error.hpp"
+#include "support/test_data.hpp"
+
+namespace ekfslam::config {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_config(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, EmptyTextKeepsDefaults) {
+  const Config c = parse_config("", "empty.yaml");
+  EXPECT_FALSE(c.dataset.format.has_value());
+  EXPECT_FALSE(c.dataset.depth_scale.has_value());
+}
+
+TEST(Config, ReadsEveryKey) {
+  const Config c = parse_config("dataset:\n  format: tum\n  depth_scale: 1000\n", "t.yaml");
+  ASSERT_TRUE(c.dataset.format.has_value());
+  EXPECT_EQ(*c.dataset.format, io::DatasetFormat::tum);
+  ASSERT_TRUE(c.dataset.depth_scale.has_value());
+  EXPECT_DOUBLE_EQ(*c.dataset.depth_scale, 1000.0);
+}
+
+TEST(Config, DumpThenParseIsTheSameConfiguration) {
+  Config c;
+  c.dataset.format = io::DatasetFormat::sr4000;
+  c.dataset.depth_scale = 5000.0;
+  const std::string text = dump_config(c);
+  const Config back = parse_config(text, "dump.yaml");
+  EXPECT_EQ(back.dataset.format, c.dataset.format);
+  EXPECT_EQ(back.dataset.depth_scale, c.dataset.depth_scale);
+  EXPECT_EQ(dump_config(back), text);
+  // and the defaults survive a round trip too
+  EXPECT_EQ(dump_config(parse_config(dump_config(Config{}), "d.yaml")), dump_config(Config{}));
+}
+
+TEST(Config, UnknownKeysAreErrorsThatNameTheKey) {
+  const std::string top = error_of("datset:\n  format: tum\n");
+  EXPECT_NE(top.find("test.yaml"), std::string::npos) << top;
+  EXPECT_NE(top.find("'datset'"), std::string::npos) << top;
+  const std::string nested = error_of("dataset:\n  depthscale: 3\n");
+  EXPECT_NE(nested.find("'dataset.depthscale'"), std::string::npos) << nested;
+  EXPECT_NE(nested.find("depth_scale"), std::string::npos) << nested;  // lists the known keys
+}
+
+TEST(Config, BadValuesAreErrorsThatNameTheKey) {
+  EXPECT_NE(error_of("dataset:\n  depth_scale: -1\n").find("'dataset.depth_scale' must be in"),
+            std::string::npos);
+  EXPECT_NE(error_of("dataset:\n  depth_scale: many\n").find("must be a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("dataset:\n  format: kinect\n").find("'dataset.format' must be one of"),
+            std::string::npos);
+  EXPECT_NE(error_of("dataset: 3\n").find("must be a mapping"), std::string::npos);
+  EXPECT_NE(error_of("- a\n- b\n").find("mapping of sections"), std::string::npos);
+  EXPECT_NE(error_of("dataset: [unclosed\n").find("not valid YAML"), std::string::npos);
+}
+
+TEST(Config, LoadConfigReadsAFileAndNamesAMissingOne) {
+  test::ScratchDir dir("config");
+  const auto path = dir.path() / "c.yaml";
+  std::ofstream(path) << "dataset:\n  depth_scale: 250\n";
+  EXPECT_DOUBLE_EQ(*load_config(path).dataset.depth_scale, 250.0);
+  EXPECT_THROW(load_config(dir.path() / "missing.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace ekfslam::config
