@@ -1,0 +1,291 @@
+#include "ekfslam/frontend/feature_extractor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+#include "ekfslam/core/error.hpp"
+
+namespace ekfslam::frontend {
+
+namespace {
+
+constexpr int kOrbDefaultFeatures = 500;
+constexpr std::size_t kSiftDimension = 128;  // floats
+constexpr std::size_t kOrbDimension = 32;    // bytes
+
+void require(bool ok, const std::string& field, const std::string& rule, double value) {
+  if (!ok) {
+    throw ConfigError(field + " = " + std::to_string(value) + ": must be " + rule);
+  }
+}
+
+void validate(const IntensityMapping& m) {
+  require(std::isfinite(m.low_percentile) && m.low_percentile >= 0.0 && m.low_percentile < 100.0,
+          "IntensityMapping.low_percentile", "in [0, 100)", m.low_percentile);
+  require(std::isfinite(m.high_percentile) && m.high_percentile > m.low_percentile &&
+              m.high_percentile <= 100.0,
+          "IntensityMapping.high_percentile", "in (low_percentile, 100]", m.high_percentile);
+  require(std::isfinite(m.gamma) && m.gamma > 0.0, "IntensityMapping.gamma", "finite and > 0",
+          m.gamma);
+}
+
+void validate(const FeatureConfig& c) {
+  require(c.max_features >= 0, "FeatureConfig.max_features", ">= 0 (0 = detector default)",
+          c.max_features);
+  require(std::isfinite(c.min_confidence_ratio) && c.min_confidence_ratio >= 0.0 &&
+              c.min_confidence_ratio <= 1.0,
+          "FeatureConfig.min_confidence_ratio", "in [0, 1]", c.min_confidence_ratio);
+  require(std::isfinite(c.sift_contrast_threshold) && c.sift_contrast_threshold >= 0.0,
+          "FeatureConfig.sift_contrast_threshold", "finite and >= 0", c.sift_contrast_threshold);
+  require(std::isfinite(c.sift_edge_threshold) && c.sift_edge_threshold > 0.0,
+          "FeatureConfig.sift_edge_threshold", "finite and > 0", c.sift_edge_threshold);
+  require(c.sift_octave_layers >= 1, "FeatureConfig.sift_octave_layers", ">= 1",
+          c.sift_octave_layers);
+  validate(c.intensity);
+}
+
+/// The value at rank round(p/100 · (n − 1)) of the sorted values, from a histogram.
+int percentile_from_histogram(const std::vector<std::uint32_t>& histogram, std::size_t n,
+                              int first_bin, double percentile) {
+  const auto rank =
+      static_cast<std::size_t>(std::llround(percentile / 100.0 * static_cast<double>(n - 1)));
+  std::size_t cumulative = 0;
+  for (int v = first_bin; v < static_cast<int>(histogram.size()); ++v) {
+    cumulative += histogram[static_cast<std::size_t>(v)];
+    if (cumulative > rank) {
+      return v;
+    }
+  }
+  return static_cast<int>(histogram.size()) - 1;
+}
+
+cv::Mat stretch_16u(const cv::Mat& intensity, const IntensityMapping& mapping) {
+  constexpr int kLevels = 1 << 16;
+  std::vector<std::uint32_t> histogram(kLevels, 0);
+  for (int r = 0; r < intensity.rows; ++r) {
+    const auto* row = intensity.ptr<std::uint16_t>(r);
+    for (int c = 0; c < intensity.cols; ++c) {
+      ++histogram[row[c]];
+    }
+  }
+  const std::size_t total = intensity.total();
+  const std::size_t zeros = histogram[0];
+  // Percentiles over the valid (non-zero) pixels, or over all of them when none is valid.
+  const bool any_valid = zeros < total;
+  const std::size_t n = any_valid ? total - zeros : total;
+  const int first_bin = any_valid ? 1 : 0;
+  const int lo = percentile_from_histogram(histogram, n, first_bin, mapping.low_percentile);
+  const int hi = percentile_from_histogram(histogram, n, first_bin, mapping.high_percentile);
+
+  cv::Mat out(intensity.size(), CV_8UC1);
+  if (hi <= lo) {  // blank or saturated: nothing to stretch
+    out.setTo(cv::Scalar(0));
+    return out;
+  }
+  // Look-up table: 0 below lo, 255 from hi on, the stretched (and gamma-mapped) ramp between.
+  std::vector<std::uint8_t> lut(kLevels, 255);
+  std::fill(lut.begin(), lut.begin() + lo + 1, std::uint8_t{0});
+  const double span = static_cast<double>(hi - lo);
+  const double exponent = 1.0 / mapping.gamma;
+  for (int v = lo + 1; v < hi; ++v) {
+    double t = static_cast<double>(v - lo) / span;
+    if (exponent != 1.0) {
+      t = std::pow(t, exponent);
+    }
+    lut[static_cast<std::size_t>(v)] = static_cast<std::uint8_t>(std::lround(255.0 * t));
+  }
+  for (int r = 0; r < intensity.rows; ++r) {
+    const auto* in = intensity.ptr<std::uint16_t>(r);
+    auto* o = out.ptr<std::uint8_t>(r);
+    for (int c = 0; c < intensity.cols; ++c) {
+      o[c] = lut[in[c]];
+    }
+  }
+  return out;
+}
+
+std::string type_name(const cv::Mat& m) {
+  return cv::typeToString(m.type());
+}
+
+/// Malformed frames are input errors (the reader's contract was broken), not run-time
+/// outcomes.
+void validate_frame(const io::Frame& frame) {
+  const cv::Mat& intensity = frame.intensity;
+  if (intensity.empty()) {
+    throw InputError("FeatureExtractor: frame has no intensity image");
+  }
+  if (intensity.type() != CV_8UC1 && intensity.type() != CV_16UC1) {
+    throw InputError("FeatureExtractor: intensity must be CV_8UC1 or CV_16UC1, not " +
+                     type_name(intensity));
+  }
+  auto check = [&](const cv::Mat& m, int type, const char* name, bool optional) {
+    if (optional && m.empty()) {
+      return;
+    }
+    if (m.type() != type || m.size() != intensity.size()) {
+      throw InputError(std::string("FeatureExtractor: ") + name + " must be " +
+                       cv::typeToString(type) + " of " + std::to_string(intensity.cols) + "x" +
+                       std::to_string(intensity.rows) + ", got " + type_name(m) + " of " +
+                       std::to_string(m.cols) + "x" + std::to_string(m.rows));
+    }
+  };
+  check(frame.range, CV_32FC1, "range", false);
+  check(frame.confidence, CV_32FC1, "confidence", true);
+  check(frame.points, CV_32FC3, "points", true);
+}
+
+/// Largest finite confidence of the image (0 when there is none).
+float max_confidence(const cv::Mat& confidence) {
+  float best = 0.0f;
+  for (int r = 0; r < confidence.rows; ++r) {
+    const auto* row = confidence.ptr<float>(r);
+    for (int c = 0; c < confidence.cols; ++c) {
+      if (std::isfinite(row[c]) && row[c] > best) {
+        best = row[c];
+      }
+    }
+  }
+  return best;
+}
+
+bool valid_sensor_point(const cv::Vec3f& p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && p[2] > 0.0f;
+}
+
+}  // namespace
+
+cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapping) {
+  validate(mapping);
+  if (intensity.type() == CV_8UC1) {
+    return intensity;  // shares the buffer
+  }
+  if (intensity.type() != CV_16UC1) {
+    throw InputError("to_detector_image: intensity must be CV_8UC1 or CV_16UC1, not " +
+                     type_name(intensity));
+  }
+  if (intensity.empty()) {
+    return cv::Mat(intensity.size(), CV_8UC1);
+  }
+  return stretch_16u(intensity, mapping);
+}
+
+struct FeatureExtractor::Detector {
+  cv::Ptr<cv::Feature2D> feature2d;
+  DescriptorKind kind = DescriptorKind::float_l2;
+  std::size_t dimension = 0;
+  int descriptor_type = CV_32F;
+};
+
+FeatureExtractor::FeatureExtractor(const FeatureConfig& config)
+    : config_(config), detector_(std::make_unique<Detector>()) {
+  validate(config_);
+  if (config_.type == FeatureType::sift) {
+    detector_->feature2d =
+        cv::SIFT::create(config_.max_features, config_.sift_octave_layers,
+                         config_.sift_contrast_threshold, config_.sift_edge_threshold);
+    detector_->kind = DescriptorKind::float_l2;
+    detector_->dimension = kSiftDimension;
+    detector_->descriptor_type = CV_32F;
+  } else {
+    detector_->feature2d =
+        cv::ORB::create(config_.max_features > 0 ? config_.max_features : kOrbDefaultFeatures);
+    detector_->kind = DescriptorKind::binary_hamming;
+    detector_->dimension = kOrbDimension;
+    detector_->descriptor_type = CV_8U;
+  }
+}
+
+FeatureExtractor::~FeatureExtractor() = default;
+FeatureExtractor::FeatureExtractor(FeatureExtractor&&) noexcept = default;
+FeatureExtractor& FeatureExtractor::operator=(FeatureExtractor&&) noexcept = default;
+
+FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
+  validate_frame(frame);
+  FrameFeatures out;
+  out.descriptors = Descriptors(detector_->kind, detector_->dimension);
+
+  const cv::Mat image = to_detector_image(frame.intensity, config_.intensity);
+  std::vector<cv::KeyPoint> cv_keypoints;
+  cv::Mat cv_descriptors;
+  detector_->feature2d->detectAndCompute(image, cv::noArray(), cv_keypoints, cv_descriptors);
+  out.detected = cv_keypoints.size();
+  if (cv_keypoints.empty() || cv_descriptors.empty()) {
+    return out;
+  }
+  if (cv_descriptors.rows != static_cast<int>(cv_keypoints.size()) ||
+      cv_descriptors.cols != static_cast<int>(detector_->dimension) ||
+      cv_descriptors.depth() != detector_->descriptor_type) {
+    // OpenCV broke its own contract; not an expected outcome.
+    throw std::logic_error("FeatureExtractor: detector returned " +
+                           std::to_string(cv_descriptors.rows) + " descriptors of " +
+                           type_name(cv_descriptors) + " x" + std::to_string(cv_descriptors.cols) +
+                           " for " + std::to_string(cv_keypoints.size()) + " keypoints");
+  }
+
+  const bool has_confidence = !frame.confidence.empty();
+  const bool has_points = !frame.points.empty();
+  const float confidence_threshold =
+      has_confidence
+          ? static_cast<float>(config_.min_confidence_ratio) * max_confidence(frame.confidence)
+          : 0.0f;
+
+  out.keypoints.reserve(cv_keypoints.size());
+  out.descriptors.reserve(cv_keypoints.size());
+  const int cols = image.cols;
+  const int rows = image.rows;
+  for (std::size_t i = 0; i < cv_keypoints.size(); ++i) {
+    const cv::KeyPoint& kp = cv_keypoints[i];
+    const int u = std::clamp(static_cast<int>(std::lround(kp.pt.x)), 0, cols - 1);
+    const int v = std::clamp(static_cast<int>(std::lround(kp.pt.y)), 0, rows - 1);
+
+    // Range first: a pixel without a valid 3-D point counts as invalid range even when its
+    // confidence is low too.
+    const float range = frame.range.at<float>(v, u);
+    const cv::Vec3f* sensor_point = has_points ? &frame.points.at<cv::Vec3f>(v, u) : nullptr;
+    if (!(std::isfinite(range) && range > 0.0f) ||
+        (sensor_point && !valid_sensor_point(*sensor_point))) {
+      ++out.dropped_invalid_range;
+      continue;
+    }
+    if (has_confidence && !(frame.confidence.at<float>(v, u) >= confidence_threshold)) {
+      ++out.dropped_low_confidence;  // SPEC §2.2; NaN confidence counts as low
+      continue;
+    }
+
+    Keypoint keypoint;
+    keypoint.pixel = Vec2(kp.pt.x, kp.pt.y);
+    if (sensor_point) {
+      const cv::Vec3f& p = *sensor_point;
+      keypoint.p_cam = Vec3(p[0], p[1], p[2]);
+    } else {
+      const auto p = frame.camera.back_project(keypoint.pixel, range, frame.range_type);
+      if (!p) {
+        ++out.dropped_invalid_range;
+        continue;
+      }
+      keypoint.p_cam = *p;
+    }
+    keypoint.range = range;
+    keypoint.response = kp.response;
+    keypoint.size = kp.size;
+    keypoint.angle = kp.angle;
+    keypoint.octave = kp.octave;
+    out.keypoints.push_back(keypoint);
+    if (detector_->kind == DescriptorKind::float_l2) {
+      out.descriptors.push_back_floats(cv_descriptors.ptr<float>(static_cast<int>(i)));
+    } else {
+      out.descriptors.push_back_bytes(cv_descriptors.ptr<std::uint8_t>(static_cast<int>(i)));
+    }
+  }
+  return out;
+}
+
+}  // namespace ekfslam::frontend

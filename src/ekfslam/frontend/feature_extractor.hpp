@@ -1,0 +1,78 @@
+#pragma once
+// Feature extraction on the intensity image (SPEC §2.1–2.2): OpenCV SIFT (default) or ORB,
+// keypoints without a valid 3-D point or with low confidence dropped, the rest
+// back-projected. OpenCV stays inside this module; callers see frontend::FrameFeatures.
+
+#include <memory>
+
+#include <opencv2/core/mat.hpp>
+
+#include "ekfslam/frontend/features.hpp"
+#include "ekfslam/io/frame.hpp"
+
+namespace ekfslam::frontend {
+
+enum class FeatureType { sift, orb };
+
+/// How a 16-bit amplitude image becomes the 8-bit image the detector sees: a percentile
+/// stretch of the valid pixels, v8 = 255 · clamp((v − lo) / (hi − lo), 0, 1)^(1/gamma),
+/// lo/hi the low/high percentiles. 8-bit images pass through unchanged.
+struct IntensityMapping {
+  double low_percentile = 1.0;    ///< in [0, 100)
+  double high_percentile = 99.0;  ///< in (low, 100]
+  double gamma = 1.0;             ///< > 0; > 1 brightens dark regions
+};
+
+struct FeatureConfig {
+  FeatureType type = FeatureType::sift;
+  int max_features = 0;                   ///< 0 = detector default (unlimited for SIFT, 500 ORB)
+  double min_confidence_ratio = 0.5;      ///< drop keypoints below this · max confidence (§2.2)
+  double sift_contrast_threshold = 0.04;  ///< OpenCV's default
+  double sift_edge_threshold = 10.0;      ///< OpenCV's default
+  int sift_octave_layers = 3;             ///< OpenCV's default
+  IntensityMapping intensity;
+};
+
+/// Maps a CV_8UC1 or CV_16UC1 intensity image to CV_8UC1 for the detector (see
+/// IntensityMapping). Throws InputError for other types.
+cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapping);
+
+class FeatureExtractor {
+ public:
+  /// Throws ConfigError on an invalid configuration.
+  explicit FeatureExtractor(const FeatureConfig& config);
+  ~FeatureExtractor();
+  FeatureExtractor(FeatureExtractor&&) noexcept;
+  FeatureExtractor& operator=(FeatureExtractor&&) noexcept;
+
+  /// Detects, describes, filters and back-projects. A blank or saturated image gives an
+  /// empty result, never an exception. The 3-D point of a keypoint is the frame's sensor
+  /// point at the nearest pixel when the frame has them, else the camera model's
+  /// back-projection of the keypoint at the range image's value at the nearest pixel.
+  /// A pixel with no valid range or sensor point counts as dropped_invalid_range even when
+  /// its confidence is low too. Throws InputError for a malformed frame (no intensity, or
+  /// range / confidence / points of the wrong type or size).
+  FrameFeatures extract(const io::Frame& frame) const;
+
+  const FeatureConfig& config() const { return config_; }
+
+ private:
+  struct Detector;
+  FeatureConfig config_;
+  std::unique_ptr<Detector> detector_;
+};
+
+struct MatchConfig {
+  double ratio = 0.8;        ///< Lowe's ratio: best < ratio · second best (SPEC §2.3)
+  bool mutual_check = true;  ///< keep only pairs that are each other's nearest neighbour
+};
+
+/// Nearest-neighbour matching of previous ↔ current descriptors with Lowe's ratio test and
+/// the mutual check. Sorted by `current`. The ratio test is on each previous descriptor's
+/// two nearest current ones; the mutual check keeps a pair only if the current descriptor's
+/// nearest previous one is the same. Empty inputs give no matches; descriptors of different
+/// kinds or dimensions throw std::invalid_argument; a ratio outside (0, 1] throws ConfigError.
+std::vector<Match> match_descriptors(const Descriptors& previous, const Descriptors& current,
+                                     const MatchConfig& config);
+
+}  // namespace ekfslam::frontend
