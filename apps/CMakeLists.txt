@@ -1,13 +1,15 @@
 add_executable(ekfslam
   ekfslam/main.cpp
   ekfslam/info_command.cpp
-  ekfslam/config_command.cpp)
-target_link_libraries(ekfslam PRIVATE ekfslam::config ekfslam::io CLI11::CLI11)
+  ekfslam/config_command.cpp
+  ekfslam/run_command.cpp
+  ekfslam/eval_command.cpp)
+target_link_libraries(ekfslam PRIVATE ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::io CLI11::CLI11)
 ekfslam_set_warnings(ekfslam)
 
 # A small generated dataset so that `make demo` has data on a fresh machine.
 add_executable(ekfslam-sample-dataset sample_dataset.cpp)
-target_link_libraries(ekfslam-sample-dataset PRIVATE ekfslam::io CLI11::CLI11)
+target_link_libraries(ekfslam-sample-dataset PRIVATE ekfslam::sim ekfslam::io CLI11::CLI11)
 ekfslam_set_warnings(ekfslam-sample-dataset)
 
 set(EKFSLAM_SAMPLE_DATASET ${CMAKE_BINARY_DIR}/demo/sample)

@@ -14,5 +14,7 @@ struct Subcommand {
 
 Subcommand add_info_command(CLI::App& app);
 Subcommand add_config_command(CLI::App& app);
+Subcommand add_eval_command(CLI::App& app);
+Subcommand add_run_command(CLI::App& app);
 
 }  // namespace ekfslam::app

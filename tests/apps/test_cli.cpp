@@ -10,6 +10,7 @@
 
 #include "ekfslam/io/tof_folder_writer.hpp"
 #include "support/test_data.hpp"
+#include "support/wall_dataset.hpp"
 
 namespace ekfslam {
 namespace {
@@ -112,6 +113,49 @@ TEST(Cli, WrongOptionValuesAreRejectedByName) {
   const Result scale = run("info " + dir.path().string() + " --depth-scale -3");
   EXPECT_NE(scale.exit_code, 0);
   EXPECT_TRUE(contains(scale.output, "--depth-scale")) << scale.output;
+}
+
+TEST(Cli, RunThenEvalOnASimulatedSequence) {
+  test::ScratchDir dir("cli_run");
+  const auto data = dir.path() / "wall";
+  test::write_wall_dataset(data, 6);
+  const auto out = dir.path() / "out";
+  const Result run_result =
+      run("run " + data.string() + " --method vro --seed 1 --out " + out.string());
+  ASSERT_EQ(run_result.exit_code, 0) << run_result.output;
+  EXPECT_TRUE(contains(run_result.output, "6 frames")) << run_result.output;
+  for (const char* file : {"trajectory.txt", "log.jsonl", "summary.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
+  const Result eval = run("eval --gt " + (data / "groundtruth.txt").string() + " --est " +
+                          (out / "trajectory.txt").string() + " --json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.output;
+  for (const char* key : {"ate_rmse_m", "rpe_trans_rmse_m_per_s", "rpe_rot_rmse_deg_per_s",
+                          "epen_pct", "path_length_m", "pairs"}) {
+    EXPECT_TRUE(contains(eval.output, key)) << key << "\n" << eval.output;
+  }
+}
+
+TEST(Cli, RunAndEvalMistakesAreNamed) {
+  test::ScratchDir dir("cli_run_bad");
+  const auto data = dir.path() / "wall";
+  test::write_wall_dataset(data, 3);
+  const Result method =
+      run("run " + data.string() + " --method slam --out " + (dir.path() / "o").string());
+  EXPECT_NE(method.exit_code, 0);
+  EXPECT_TRUE(contains(method.output, "--method")) << method.output;
+  const Result frames =
+      run("run " + data.string() + " --frames 5:2 --out " + (dir.path() / "o").string());
+  EXPECT_EQ(frames.exit_code, 1) << frames.output;
+  EXPECT_TRUE(contains(frames.output, "--frames")) << frames.output;
+  std::ofstream(dir.path() / "file") << "x";
+  const Result out = run("run " + data.string() + " --out " + (dir.path() / "file" / "o").string());
+  EXPECT_EQ(out.exit_code, 1) << out.output;
+  EXPECT_TRUE(contains(out.output, "output folder")) << out.output;
+  const Result no_gt = run("eval --gt " + (dir.path() / "missing.txt").string() + " --est " +
+                           (data / "groundtruth.txt").string());
+  EXPECT_NE(no_gt.exit_code, 0);
+  EXPECT_TRUE(contains(no_gt.output, "missing.txt")) << no_gt.output;
 }
 
 TEST(Cli, ConfigDumpReadsBackAndBadKeysAreNamed) {

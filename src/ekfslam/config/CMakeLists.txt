@@ -1,3 +1,3 @@
 ekfslam_add_module(config
   SOURCES config.cpp
-  DEPS ekfslam::io yaml-cpp)
+  DEPS ekfslam::pipeline ekfslam::io yaml-cpp nlohmann_json::nlohmann_json)

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -49,6 +51,46 @@ class YamlReader {
   void number(const std::string& key, double& value, double lo, double hi) {
     if (const YAML::Node node = child(key)) {
       value = read_number(qualified(key), node, lo, hi);
+    }
+  }
+
+  template <class T>
+  void integer(const std::string& key, T& value, T lo, T hi) {
+    if (const YAML::Node node = child(key)) {
+      const std::string path = qualified(key);
+      long long x = 0;
+      if (!node.IsScalar() || !YAML::convert<long long>::decode(node, x)) {
+        fail(path, "must be an integer");
+      }
+      if (x < static_cast<long long>(lo) || x > static_cast<long long>(hi)) {
+        fail(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                       std::to_string(x));
+      }
+      value = static_cast<T>(x);
+    }
+  }
+
+  void flag(const std::string& key, bool& value) {
+    if (const YAML::Node node = child(key)) {
+      if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
+        fail(qualified(key), "must be true or false");
+      }
+    }
+  }
+
+  template <class E>
+  void choice(const std::string& key, E& value, const ChoiceNames<E>& names) {
+    if (const YAML::Node node = child(key)) {
+      std::vector<std::string> known;
+      for (const auto& [name, e] : names) {
+        known.emplace_back(name);
+        if (node.IsScalar() && node.Scalar() == name) {
+          value = e;
+          return;
+        }
+      }
+      fail(qualified(key), "must be one of: " + join(known) +
+                               (node.IsScalar() ? " (got '" + node.Scalar() + "')" : ""));
     }
   }
 
@@ -131,43 +173,81 @@ class YamlReader {
   std::vector<Level> stack_;
 };
 
-// Writes the config as YAML, in the order the fields are described.
-class YamlWriter {
+// Writes the config as a JSON tree, in the order the fields are described.
+class JsonWriter {
  public:
-  YamlWriter() { out_ << YAML::BeginMap; }
-
   template <class Body>
   void section(const std::string& name, Body body) {
-    out_ << YAML::Key << name << YAML::Value << YAML::BeginMap;
+    nlohmann::ordered_json* parent = current_;
+    nlohmann::ordered_json& child = (*parent)[name] = nlohmann::ordered_json::object();
+    current_ = &child;
     body();
-    out_ << YAML::EndMap;
+    current_ = parent;
   }
-
-  void number(const std::string& key, double& value, double, double) {
-    out_ << YAML::Key << key << YAML::Value << value;
+  void number(const std::string& key, double& value, double, double) { (*current_)[key] = value; }
+  template <class T>
+  void integer(const std::string& key, T& value, T, T) {
+    (*current_)[key] = value;
   }
-
-  void optional_number(const std::string& key, std::optional<double>& value, double, double) {
-    out_ << YAML::Key << key << YAML::Value;
-    if (value) {
-      out_ << *value;
-    } else {
-      out_ << "auto";
+  void flag(const std::string& key, bool& value) { (*current_)[key] = value; }
+  template <class E>
+  void choice(const std::string& key, E& value, const ChoiceNames<E>& names) {
+    for (const auto& [name, e] : names) {
+      if (e == value) {
+        (*current_)[key] = name;
+      }
     }
   }
-
+  void optional_number(const std::string& key, std::optional<double>& value, double, double) {
+    (*current_)[key] = value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json("auto");
+  }
   void optional_format(const std::string& key, std::optional<io::DatasetFormat>& value) {
-    out_ << YAML::Key << key << YAML::Value << (value ? io::to_string(*value) : "auto");
+    (*current_)[key] = value ? io::to_string(*value) : "auto";
   }
 
-  std::string str() {
-    out_ << YAML::EndMap;
-    return std::string(out_.c_str()) + "\n";
-  }
+  nlohmann::ordered_json take() { return std::move(root_); }
 
  private:
-  YAML::Emitter out_;
+  nlohmann::ordered_json root_ = nlohmann::ordered_json::object();
+  nlohmann::ordered_json* current_ = &root_;
 };
+
+nlohmann::ordered_json to_ordered_json(const Config& config) {
+  Config copy = config;  // the visitor takes fields by reference
+  JsonWriter writer;
+  visit_fields(writer, copy);
+  return writer.take();
+}
+
+// Shortest text that reads back to the same double ("0.04", not "0.040000000000000001").
+std::string shortest(double x) {
+  std::array<char, 32> buffer{};
+  const auto [end, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  std::string text(buffer.data(), end);
+  if (text.find_first_of(".eEn") == std::string::npos) {
+    text += ".0";  // keep it a floating-point number for the reader
+  }
+  return text;
+}
+
+void emit_yaml(YAML::Emitter& out, const nlohmann::ordered_json& j) {
+  if (j.is_object()) {
+    out << YAML::BeginMap;
+    for (const auto& [key, value] : j.items()) {
+      out << YAML::Key << key << YAML::Value;
+      emit_yaml(out, value);
+    }
+    out << YAML::EndMap;
+  } else if (j.is_boolean()) {
+    out << (j.get<bool>() ? "true" : "false");
+  } else if (j.is_number_float()) {
+    out << shortest(j.get<double>());
+  } else if (j.is_number()) {
+    out << j.dump();
+  } else {
+    out << j.get<std::string>();
+  }
+}
 
 }  // namespace
 
@@ -202,10 +282,13 @@ Config load_config(const std::filesystem::path& path) {
 }
 
 std::string dump_config(const Config& config) {
-  Config copy = config;  // the visitor takes fields by reference
-  YamlWriter writer;
-  visit_fields(writer, copy);
-  return writer.str();
+  YAML::Emitter out;
+  emit_yaml(out, to_ordered_json(config));
+  return std::string(out.c_str()) + "\n";
+}
+
+nlohmann::json config_to_json(const Config& config) {
+  return nlohmann::json::parse(to_ordered_json(config).dump());
 }
 
 }  // namespace ekfslam::config

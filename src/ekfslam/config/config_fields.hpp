@@ -1,25 +1,85 @@
 #pragma once
-// Every configuration key, described once. The YAML reader and writer both walk this
-// description, so the key list, the defaults and the checks cannot drift apart.
+// Every configuration key, described once. The YAML reader, the YAML writer and the JSON
+// writer all walk this description, so the key list, the defaults and the checks cannot
+// drift apart. Each module validates its own struct again where it is constructed.
 //
 // A visitor provides:
-//   section(name, body)            — a nested mapping; body() visits its keys
-//   number(key, double&, lo, hi)   — a finite number in [lo, hi]
-//   optional_number(key, std::optional<double>&, lo, hi)  — "auto" or a number
-//   optional_format(key, std::optional<io::DatasetFormat>&) — "auto" or a format name
+//   section(name, body)                — a nested mapping; body() visits its keys
+//   number(key, double&, lo, hi)       — a finite number in [lo, hi]
+//   integer(key, T&, lo, hi)           — an integer (int or std::size_t) in [lo, hi]
+//   flag(key, bool&)                   — true or false
+//   choice(key, E&, names)             — one of a fixed set of names (an enum)
+//   optional_number(key, std::optional<double>&, lo, hi)       — "auto" or a number
+//   optional_format(key, std::optional<io::DatasetFormat>&)    — "auto" or a format name
 
+#include <cstddef>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "ekfslam/config/config.hpp"
 
 namespace ekfslam::config {
 
+template <class E>
+using ChoiceNames = std::vector<std::pair<const char*, E>>;
+
 template <class Visitor>
 void visit_fields(Visitor& v, Config& c) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr std::size_t kMaxCount = 1000000;
+
   v.section("dataset", [&] {
     v.optional_format("format", c.dataset.format);
     v.optional_number("depth_scale", c.dataset.depth_scale, 1e-9, kInf);
+  });
+
+  frontend::FeatureConfig& f = c.method.vro.features;
+  v.section("features", [&] {
+    v.choice("type", f.type,
+             ChoiceNames<frontend::FeatureType>{{"sift", frontend::FeatureType::sift},
+                                                {"orb", frontend::FeatureType::orb}});
+    v.integer("max_features", f.max_features, 0, 100000);
+    v.number("min_confidence_ratio", f.min_confidence_ratio, 0.0, 1.0);
+    v.number("sift_contrast_threshold", f.sift_contrast_threshold, 0.0, 1.0);
+    v.number("sift_edge_threshold", f.sift_edge_threshold, 1e-6, 1000.0);
+    v.integer("sift_octave_layers", f.sift_octave_layers, 1, 10);
+    v.number("intensity_low_percentile", f.intensity.low_percentile, 0.0, 100.0);
+    v.number("intensity_high_percentile", f.intensity.high_percentile, 0.0, 100.0);
+    v.number("intensity_gamma", f.intensity.gamma, 1e-3, 100.0);
+  });
+
+  frontend::MatchConfig& m = c.method.vro.matching;
+  v.section("matching", [&] {
+    v.number("ratio", m.ratio, 1e-6, 1.0);
+    v.flag("mutual_check", m.mutual_check);
+  });
+
+  frontend::RansacConfig& r = c.method.vro.ransac;
+  v.section("ransac", [&] {
+    v.number("inlier_base_m", r.inlier_base_m, 1e-6, 10.0);
+    v.number("inlier_depth_ratio", r.inlier_depth_ratio, 0.0, 1.0);
+    v.number("confidence", r.confidence, 0.5, 0.999999);
+    v.integer("max_iterations", r.max_iterations, std::size_t{1}, kMaxCount);
+    v.integer("min_inliers", r.min_inliers, std::size_t{3}, kMaxCount);
+  });
+
+  frontend::BootstrapConfig& b = c.method.vro.bootstrap;
+  v.section("bootstrap", [&] {
+    v.integer("resamples", b.resamples, std::size_t{10}, kMaxCount);
+    v.number("translation_floor_m", b.translation_floor_m, 1e-9, 10.0);
+    v.number("rotation_floor", b.rotation_floor, 1e-9, 1.0);
+  });
+
+  v.section("vro", [&] {
+    v.number("failure_sigma_translation_m", c.method.vro.failure_sigma_translation_m, 1e-6, 100.0);
+    v.number("failure_sigma_rotation", c.method.vro.failure_sigma_rotation, 1e-6, 10.0);
+  });
+
+  pipeline::PipelineConfig& p = c.method.pipeline;
+  v.section("pipeline", [&] {
+    v.number("mounting_tilt_deg", p.mounting_tilt_deg, -90.0, 90.0);
+    v.number("max_time_difference_s", p.max_time_difference_s, 0.0, 10.0);
   });
 }
 

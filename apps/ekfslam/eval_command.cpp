@@ -1,0 +1,134 @@
+// `ekfslam eval --gt GT.txt --est EST.txt [--json] [--max-dt S]`: ATE, RPE and EPEN of an
+// estimated trajectory against ground truth (SPEC §9, docs/metrics.md). Without --gt, the
+// loop-closure EPEN of the estimate alone (the paper's definition).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands.hpp"
+#include "ekfslam/eval/trajectory_metrics.hpp"
+#include "ekfslam/io/trajectory.hpp"
+
+namespace ekfslam::app {
+namespace {
+
+struct EvalCommandOptions {
+  std::string gt_file;
+  std::string est_file;
+  bool json = false;
+  double max_dt_s = 0.02;
+};
+
+void print_metric(const char* label, double value, const char* format, const char* unit,
+                  const char* note = "") {
+  std::printf("%-17s ", label);
+  if (std::isfinite(value)) {
+    std::printf(format, value);
+    std::printf(" %s%s\n", unit, note);
+  } else {
+    std::printf("n/a%s\n", note);
+  }
+}
+
+void print_trajectory(const char* label, const std::string& file, const io::Trajectory& t) {
+  std::printf("%-17s %s (%zu poses", label, file.c_str(), t.size());
+  if (!t.empty()) {
+    const auto [lo, hi] = std::minmax_element(
+        t.begin(), t.end(), [](const io::StampedPose& a, const io::StampedPose& b) {
+          return a.timestamp < b.timestamp;
+        });
+    std::printf(", %.6f .. %.6f s", lo->timestamp, hi->timestamp);
+  }
+  std::printf(")\n");
+}
+
+void print_loop(double error_m, double length_m, double epen_pct) {
+  print_metric("loop closure:", error_m, "%.6f", "m", " (|last - first| of the estimate)");
+  print_metric("estimate length:", length_m, "%.4f", "m");
+  print_metric("loop EPEN:", epen_pct, "%.3f", "%",
+               " (length from the estimate; meaningful for a closed loop)");
+}
+
+void print_metrics(const eval::TrajectoryMetrics& m) {
+  std::printf("%-17s %zu (|dt| < %.3f s)\n", "pairs:", m.pairs, m.max_dt_s);
+  print_metric("ATE rmse:", m.ate_rmse_m, "%.6f", "m");
+  print_metric("ATE mean:", m.ate_mean_m, "%.6f", "m");
+  print_metric("ATE median:", m.ate_median_m, "%.6f", "m");
+  print_metric("ATE max:", m.ate_max_m, "%.6f", "m");
+  if (m.ate_alignment_degenerate) {
+    std::printf("%-17s positions collinear or coincident: rotation about their line is free\n",
+                "ATE note:");
+  }
+  std::printf("%-17s %zu (delta %.3g s)\n", "RPE pairs:", m.rpe_pairs, m.rpe_delta_s);
+  const char* rpe_note = m.rpe_pairs == 0 ? " (no pose pair one delta apart)" : "";
+  print_metric("RPE trans rmse:", m.rpe_trans_rmse_m_per_s, "%.6f", "m/s", rpe_note);
+  print_metric("RPE trans mean:", m.rpe_trans_mean_m_per_s, "%.6f", "m/s", rpe_note);
+  print_metric("RPE rot rmse:", m.rpe_rot_rmse_deg_per_s, "%.4f", "deg/s", rpe_note);
+  print_metric("RPE rot mean:", m.rpe_rot_mean_deg_per_s, "%.4f", "deg/s", rpe_note);
+  print_metric("endpoint error:", m.endpoint_error_m, "%.6f", "m",
+               " (estimate started at the ground-truth pose)");
+  print_metric("path length:", m.path_length_m, "%.4f", "m", " (ground truth)");
+  print_metric("EPEN:", m.epen_pct, "%.3f", "%", " (length from the ground truth)");
+  print_loop(m.loop_closure_error_m, m.est_path_length_m, m.loop_epen_pct);
+}
+
+int run_eval(const EvalCommandOptions& opt) {
+  const io::Trajectory est = io::read_tum_trajectory(opt.est_file);
+  if (opt.gt_file.empty()) {
+    const eval::LoopMetrics m = eval::evaluate_loop(est);
+    if (opt.json) {
+      nlohmann::json j = eval::to_json(m);
+      j["est_file"] = opt.est_file;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      print_trajectory("estimate:", opt.est_file, est);
+      print_loop(m.loop_closure_error_m, m.est_path_length_m, m.loop_epen_pct);
+    }
+    return 0;
+  }
+
+  const io::Trajectory gt = io::read_tum_trajectory(opt.gt_file);
+  eval::EvalOptions options;
+  options.max_dt_s = opt.max_dt_s;
+  const eval::TrajectoryMetrics m = eval::evaluate_trajectory(gt, est, options);
+  if (opt.json) {
+    nlohmann::json j = eval::to_json(m);
+    j["gt_file"] = opt.gt_file;
+    j["est_file"] = opt.est_file;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    print_trajectory("ground truth:", opt.gt_file, gt);
+    print_trajectory("estimate:", opt.est_file, est);
+    print_metrics(m);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_eval_command(CLI::App& app) {
+  auto opt = std::make_shared<EvalCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval",
+      "Trajectory metrics of an estimate: ATE, RPE and EPEN against ground truth (TUM "
+      "trajectories), or the loop-closure EPEN of the estimate alone without --gt");
+  cmd->add_option("--gt", opt->gt_file, "Ground-truth trajectory (TUM format)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--est", opt->est_file, "Estimated trajectory (TUM format)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", opt->json, "Print one JSON object instead of text");
+  cmd->add_option("--max-dt", opt->max_dt_s,
+                  "Largest time difference [s] for associating a ground-truth and an estimated "
+                  "pose")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  return {cmd, [opt] { return run_eval(*opt); }};
+}
+
+}  // namespace ekfslam::app

@@ -1,0 +1,185 @@
+#include "ekfslam/filter/ekf_update.hpp"
+
+#include <Eigen/Cholesky>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ekfslam/filter/observation_model.hpp"
+#include "ekfslam/filter/state_operations.hpp"
+
+namespace ekfslam::filter {
+namespace {
+
+void check_index(const EkfState& state, std::size_t i, const char* where) {
+  if (i >= state.feature_count()) {
+    throw std::invalid_argument(std::string(where) + ": feature index " + std::to_string(i) +
+                                " out of range (" + std::to_string(state.feature_count()) +
+                                " features)");
+  }
+}
+
+/// One observation's blocks of H.
+struct LinearizedObservation {
+  Mat27 H_pose;
+  Mat23 H_feature;
+  Eigen::Index column = 0;  ///< offset of the feature in x
+};
+
+/// The pieces every update shares: M = P Hᵀ (n × 2k), S = H M + R (2k × 2k) factorized,
+/// ν (2k), and H by blocks.
+struct Linearization {
+  std::vector<LinearizedObservation> blocks;
+  VecX innovation;
+  MatX PHt;
+  Eigen::LLT<MatX> S_llt;
+};
+
+UpdateResult linearize(const EkfState& state, std::span<const Observation> observations,
+                       const camera::PinholeCamera& camera, const UpdateConfig& config,
+                       Linearization& lin) {
+  const Eigen::Index k2 = 2 * static_cast<Eigen::Index>(observations.size());
+  const Eigen::Index n = state.dimension();
+  const core::Pose T_world_cam = state.T_world_cam();
+  lin.blocks.resize(observations.size());
+  lin.innovation.resize(k2);
+  for (std::size_t j = 0; j < observations.size(); ++j) {
+    const Observation& obs = observations[j];
+    check_index(state, obs.feature, "update");
+    LinearizedObservation& b = lin.blocks[j];
+    b.column = feature_offset(obs.feature);
+    const std::optional<Vec2> h =
+        observe_feature(camera, T_world_cam, state.x.segment<3>(b.column), &b.H_pose, &b.H_feature);
+    if (!h) {
+      return {UpdateStatus::not_projectable, j};
+    }
+    lin.innovation.segment<2>(2 * static_cast<Eigen::Index>(j)) = obs.pixel - *h;
+  }
+
+  const MatX& P = state.P;
+  lin.PHt.resize(n, k2);  // M = P Hᵀ, two columns per observation
+  for (std::size_t j = 0; j < lin.blocks.size(); ++j) {
+    const LinearizedObservation& b = lin.blocks[j];
+    lin.PHt.middleCols<2>(2 * static_cast<Eigen::Index>(j)).noalias() =
+        P.leftCols<kPoseSize>() * b.H_pose.transpose() +
+        P.middleCols<kFeatureSize>(b.column) * b.H_feature.transpose();
+  }
+  MatX S(k2, k2);  // S = H M + R, two rows per observation
+  for (std::size_t j = 0; j < lin.blocks.size(); ++j) {
+    const LinearizedObservation& b = lin.blocks[j];
+    S.middleRows<2>(2 * static_cast<Eigen::Index>(j)).noalias() =
+        b.H_pose * lin.PHt.topRows<kPoseSize>() +
+        b.H_feature * lin.PHt.middleRows<kFeatureSize>(b.column);
+  }
+  S.diagonal().array() += config.pixel_sigma_px * config.pixel_sigma_px;
+  if (!S.allFinite()) {
+    return {UpdateStatus::innovation_not_positive_definite, 0};
+  }
+  // Only the lower triangle is read; S is symmetric up to rounding.
+  lin.S_llt.compute(S);
+  if (lin.S_llt.info() != Eigen::Success) {
+    return {UpdateStatus::innovation_not_positive_definite, 0};
+  }
+  return {};
+}
+
+}  // namespace
+
+std::optional<PredictedObservation> predict_observation(const EkfState& state, std::size_t i,
+                                                        const camera::PinholeCamera& camera,
+                                                        const UpdateConfig& config) {
+  check_index(state, i, "predict_observation");
+  Mat27 H_pose;
+  Mat23 H_feature;
+  const Eigen::Index c = feature_offset(i);
+  const std::optional<Vec2> pixel =
+      observe_feature(camera, state.T_world_cam(), state.x.segment<3>(c), &H_pose, &H_feature);
+  if (!pixel) {
+    return std::nullopt;
+  }
+  const MatX& P = state.P;
+  const Mat7 P_ss = P.topLeftCorner<kPoseSize, kPoseSize>();
+  const Mat73 P_sf = P.block<kPoseSize, kFeatureSize>(0, c);
+  const Mat3 P_ff = P.block<kFeatureSize, kFeatureSize>(c, c);
+  const Mat2 cross = H_pose * P_sf * H_feature.transpose();
+  PredictedObservation prediction;
+  prediction.pixel = *pixel;
+  prediction.S = H_pose * P_ss * H_pose.transpose() + cross + cross.transpose() +
+                 H_feature * P_ff * H_feature.transpose();
+  prediction.S = 0.5 * (prediction.S + prediction.S.transpose()).eval();
+  prediction.S.diagonal().array() += config.pixel_sigma_px * config.pixel_sigma_px;
+  return prediction;
+}
+
+double normalized_innovation_squared(const Vec2& innovation, const Mat2& S) {
+  const Eigen::LLT<Mat2> llt(S);
+  if (llt.info() != Eigen::Success || !S.allFinite()) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return innovation.dot(llt.solve(innovation));
+}
+
+UpdateResult update(EkfState& state, std::span<const Observation> observations,
+                    const camera::PinholeCamera& camera, const UpdateConfig& config) {
+  if (observations.empty()) {
+    return {};
+  }
+  Linearization lin;
+  if (const UpdateResult r = linearize(state, observations, camera, config, lin); !r.ok()) {
+    return r;
+  }
+  const MatX& M = lin.PHt;
+  const MatX K = lin.S_llt.solve(M.transpose()).transpose();  // K = M S⁻¹
+  VecX x = state.x + K * lin.innovation;
+
+  // Joseph form, block-wise: B = (I − KH) P = P − K Mᵀ; C = B Hᵀ;
+  // P ← B (I − KH)ᵀ + K R Kᵀ = B − (C − σ² K) Kᵀ.
+  MatX P = state.P;
+  P.noalias() -= K * M.transpose();
+  MatX C(P.rows(), M.cols());
+  for (std::size_t j = 0; j < lin.blocks.size(); ++j) {
+    const LinearizedObservation& b = lin.blocks[j];
+    C.middleCols<2>(2 * static_cast<Eigen::Index>(j)).noalias() =
+        P.leftCols<kPoseSize>() * b.H_pose.transpose() +
+        P.middleCols<kFeatureSize>(b.column) * b.H_feature.transpose();
+  }
+  C -= (config.pixel_sigma_px * config.pixel_sigma_px) * K;
+  P.noalias() -= C * K.transpose();
+  symmetrize(P);
+
+  if (!x.allFinite() || !P.allFinite()) {
+    return {UpdateStatus::non_finite, 0};
+  }
+  state.x.swap(x);
+  state.P.swap(P);
+  normalize_quaternion(state);
+  return {};
+}
+
+UpdateResult mean_update(const EkfState& state, std::span<const Observation> observations,
+                         const camera::PinholeCamera& camera, const UpdateConfig& config,
+                         VecX& x_out) {
+  x_out = state.x;
+  if (observations.empty()) {
+    return {};
+  }
+  Linearization lin;
+  if (const UpdateResult r = linearize(state, observations, camera, config, lin); !r.ok()) {
+    return r;
+  }
+  // x̂ = x + M S⁻¹ ν: no gain matrix needed.
+  const VecX y = lin.S_llt.solve(lin.innovation);
+  x_out.noalias() += lin.PHt * y;
+  if (!x_out.allFinite()) {
+    return {UpdateStatus::non_finite, 0};
+  }
+  const double norm = x_out.segment<4>(kQuatOffset).norm();
+  if (norm <= 0.0) {
+    return {UpdateStatus::non_finite, 0};
+  }
+  x_out.segment<4>(kQuatOffset) /= norm;
+  return {};
+}
+
+}  // namespace ekfslam::filter

@@ -1,0 +1,170 @@
+#include "ekfslam/frontend/visual_range_odometry.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "ekfslam/core/error.hpp"
+
+namespace ekfslam::frontend {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+void require(bool ok, const char* field, const std::string& rule, double value) {
+  if (!ok) {
+    throw ConfigError(std::string(field) + " = " + std::to_string(value) + ": must be " + rule);
+  }
+}
+
+bool positive(double x) {
+  return std::isfinite(x) && x > 0.0;
+}
+
+}  // namespace
+
+void validate(const VroConfig& c) {
+  require(positive(c.ransac.inlier_base_m), "ransac.inlier_base_m", "> 0", c.ransac.inlier_base_m);
+  require(std::isfinite(c.ransac.inlier_depth_ratio) && c.ransac.inlier_depth_ratio >= 0.0,
+          "ransac.inlier_depth_ratio", ">= 0", c.ransac.inlier_depth_ratio);
+  require(c.ransac.confidence > 0.0 && c.ransac.confidence < 1.0, "ransac.confidence", "in (0, 1)",
+          c.ransac.confidence);
+  require(c.ransac.max_iterations >= 1, "ransac.max_iterations", ">= 1",
+          static_cast<double>(c.ransac.max_iterations));
+  require(c.ransac.min_inliers >= 3, "ransac.min_inliers", ">= 3",
+          static_cast<double>(c.ransac.min_inliers));
+  require(c.bootstrap.resamples >= 10, "bootstrap.resamples", ">= 10",
+          static_cast<double>(c.bootstrap.resamples));
+  require(positive(c.bootstrap.translation_floor_m), "bootstrap.translation_floor_m", "> 0",
+          c.bootstrap.translation_floor_m);
+  require(positive(c.bootstrap.rotation_floor), "bootstrap.rotation_floor", "> 0",
+          c.bootstrap.rotation_floor);
+  require(positive(c.failure_sigma_translation_m), "vro.failure_sigma_translation_m", "> 0",
+          c.failure_sigma_translation_m);
+  require(positive(c.failure_sigma_rotation), "vro.failure_sigma_rotation", "> 0",
+          c.failure_sigma_rotation);
+  require(c.matching.ratio > 0.0 && c.matching.ratio <= 1.0, "matching.ratio", "in (0, 1]",
+          c.matching.ratio);
+}
+
+const char* to_string(VroStatus status) {
+  switch (status) {
+    case VroStatus::ok:
+      return "ok";
+    case VroStatus::first_frame:
+      return "first_frame";
+    case VroStatus::too_few_keypoints:
+      return "too_few_keypoints";
+    case VroStatus::too_few_matches:
+      return "too_few_matches";
+    case VroStatus::too_few_inliers:
+      return "too_few_inliers";
+    case VroStatus::degenerate:
+      return "degenerate";
+    case VroStatus::no_covariance:
+      return "no_covariance";
+  }
+  return "unknown";
+}
+
+VisualRangeOdometry::VisualRangeOdometry(const VroConfig& config)
+    : config_(config), extractor_(config.features) {
+  validate(config_);
+}
+
+void VisualRangeOdometry::reset() {
+  has_previous_ = false;
+  current_is_next_ = false;
+  previous_ = FrameFeatures{};
+  current_ = FrameFeatures{};
+}
+
+VroResult VisualRangeOdometry::failure(VroStatus status, VroResult result) const {
+  result.status = status;
+  result.T_prev_cur = core::Pose{};
+  result.inlier_matches.clear();
+  const double st = config_.failure_sigma_translation_m;
+  const double sq = config_.failure_sigma_rotation;
+  result.covariance.setZero();
+  result.covariance.diagonal() << st * st, st * st, st * st, sq * sq, sq * sq, sq * sq, sq * sq;
+  return result;
+}
+
+VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSource& rng) {
+  if (current_is_next_) {  // SPEC §2.1: the previous frame's features are kept
+    previous_ = std::move(current_);
+    has_previous_ = true;
+  }
+  VroResult result;
+  auto t0 = std::chrono::steady_clock::now();
+  current_ = extractor_.extract(frame);
+  result.timing.features_ms = ms_since(t0);
+  result.keypoints = current_.keypoints.size();
+
+  const bool usable = current_.keypoints.size() >= config_.ransac.min_inliers;
+  // A frame without enough keypoints does not replace the reference (see the header).
+  current_is_next_ = usable || !has_previous_;
+  if (!has_previous_) {
+    return failure(VroStatus::first_frame, result);
+  }
+  if (!usable) {
+    return failure(VroStatus::too_few_keypoints, result);
+  }
+
+  // SPEC §2.3: match k−1 ↔ k.
+  t0 = std::chrono::steady_clock::now();
+  const std::vector<Match> matches =
+      match_descriptors(previous_.descriptors, current_.descriptors, config_.matching);
+  result.timing.matching_ms = ms_since(t0);
+  result.matches = matches.size();
+  if (matches.size() < config_.ransac.min_inliers) {
+    return failure(VroStatus::too_few_matches, result);
+  }
+
+  // SPEC §2.4–2.5: RANSAC for T_prev_cur, mapping current points into the previous frame.
+  t0 = std::chrono::steady_clock::now();
+  std::vector<Vec3> src, dst;
+  src.reserve(matches.size());
+  dst.reserve(matches.size());
+  for (const Match& m : matches) {
+    src.push_back(current_.keypoints[m.current].p_cam);
+    dst.push_back(previous_.keypoints[m.previous].p_cam);
+  }
+  const RansacResult ransac = ransac_rigid_transform(src, dst, config_.ransac, rng);
+  result.timing.ransac_ms = ms_since(t0);
+  result.iterations = ransac.iterations;
+  result.inliers = ransac.inliers.size();
+  if (ransac.status == RansacStatus::degenerate) {
+    return failure(VroStatus::degenerate, result);
+  }
+  if (!ransac.ok()) {
+    return failure(VroStatus::too_few_inliers, result);
+  }
+
+  // SPEC §2.6: bootstrap covariance over the inlier pairs.
+  t0 = std::chrono::steady_clock::now();
+  std::vector<Vec3> src_in, dst_in;
+  src_in.reserve(ransac.inliers.size());
+  dst_in.reserve(ransac.inliers.size());
+  result.inlier_matches.reserve(ransac.inliers.size());
+  for (const std::size_t i : ransac.inliers) {
+    src_in.push_back(src[i]);
+    dst_in.push_back(dst[i]);
+    result.inlier_matches.push_back(matches[i]);
+  }
+  const auto covariance =
+      bootstrap_covariance(src_in, dst_in, ransac.T_dst_src, config_.bootstrap, rng);
+  result.timing.covariance_ms = ms_since(t0);
+  if (!covariance) {
+    return failure(VroStatus::no_covariance, result);
+  }
+  result.status = VroStatus::ok;
+  result.T_prev_cur = ransac.T_dst_src;
+  result.covariance = *covariance;
+  return result;
+}
+
+}  // namespace ekfslam::frontend

@@ -1,0 +1,106 @@
+#pragma once
+// Visual-range odometry (SPEC §2): the pose change between consecutive frames from SIFT
+// (or ORB) matches on the intensity images and the 3-D points under them, with its
+// bootstrap covariance. Failures are values (SPEC §8): zero motion with a large covariance.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ekfslam/core/pose.hpp"
+#include "ekfslam/core/random.hpp"
+#include "ekfslam/frontend/feature_extractor.hpp"
+#include "ekfslam/frontend/features.hpp"
+#include "ekfslam/frontend/rigid_ransac.hpp"
+#include "ekfslam/io/frame.hpp"
+
+namespace ekfslam::frontend {
+
+struct VroConfig {
+  FeatureConfig features;
+  MatchConfig matching;
+  RansacConfig ransac;
+  BootstrapConfig bootstrap;
+  /// The covariance of the zero-motion step used when VRO fails (SPEC §8):
+  /// standard deviations of Δr [m] and of each component of Δq.
+  double failure_sigma_translation_m = 0.5;
+  double failure_sigma_rotation = 0.2;
+};
+
+/// Throws ConfigError naming the field when a value is out of range.
+void validate(const VroConfig& config);
+
+enum class VroStatus {
+  ok,
+  first_frame,        ///< nothing to match against yet (identity, not a failure)
+  too_few_keypoints,  ///< the frame has fewer usable keypoints than ransac.min_inliers
+  too_few_matches,
+  too_few_inliers,
+  degenerate,     ///< RANSAC found no non-degenerate sample
+  no_covariance,  ///< the bootstrap failed (degenerate inlier set)
+};
+
+/// "ok", "first_frame", "too_few_keypoints", ...
+const char* to_string(VroStatus status);
+
+struct VroTiming {
+  double features_ms = 0.0;
+  double matching_ms = 0.0;
+  double ransac_ms = 0.0;
+  double covariance_ms = 0.0;
+};
+
+struct VroResult {
+  VroStatus status = VroStatus::first_frame;
+  /// The pose of camera k in camera k−1's frame (SPEC §2.5); identity when not ok.
+  core::Pose T_prev_cur;
+  /// 7×7 covariance over [Δr, Δq] (SPEC §2.6); the failure covariance when not ok.
+  Mat7 covariance = Mat7::Zero();
+  std::size_t keypoints = 0;   ///< usable keypoints of frame k
+  std::size_t matches = 0;     ///< descriptor matches k−1 ↔ k
+  std::size_t inliers = 0;     ///< RANSAC inliers
+  std::size_t iterations = 0;  ///< RANSAC hypotheses
+  /// The inlier matches (indices into previous_features() / current_features()).
+  std::vector<Match> inlier_matches;
+  VroTiming timing;
+
+  bool ok() const { return status == VroStatus::ok; }
+  /// A failed step (not ok and not the first frame): the estimators flag it.
+  bool failed() const { return status != VroStatus::ok && status != VroStatus::first_frame; }
+};
+
+class VisualRangeOdometry {
+ public:
+  /// Throws ConfigError on an invalid configuration.
+  explicit VisualRangeOdometry(const VroConfig& config);
+
+  /// Extracts the features of `frame` and estimates its pose relative to the previous
+  /// frame. After a step whose frame has too few usable keypoints (a blank, saturated or
+  /// invalid frame), the previous frame stays the reference, so the next step measures the
+  /// motion across the bad frame; after any other result the frame becomes the reference.
+  VroResult process(const io::Frame& frame, core::RandomSource& rng);
+
+  /// Features of the frame of the last process() call.
+  const FrameFeatures& current_features() const { return current_; }
+  /// Features of the reference frame that call matched against.
+  const FrameFeatures& previous_features() const { return previous_; }
+
+  /// Forgets the reference frame: the next process() is a first frame.
+  void reset();
+
+  const VroConfig& config() const { return config_; }
+
+ private:
+  /// `result` with the failure status, zero motion and the failure covariance.
+  VroResult failure(VroStatus status, VroResult result) const;
+
+  VroConfig config_;
+  FeatureExtractor extractor_;
+  FrameFeatures previous_;
+  FrameFeatures current_;
+  bool has_previous_ = false;     ///< previous_ holds a reference frame
+  bool current_is_next_ = false;  ///< the next call takes current_ as its reference
+};
+
+}  // namespace ekfslam::frontend

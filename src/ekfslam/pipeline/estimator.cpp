@@ -1,0 +1,30 @@
+#include "ekfslam/pipeline/estimator.hpp"
+
+#include "ekfslam/pipeline/step_from_vro.hpp"
+
+namespace ekfslam::pipeline {
+
+double StepResult::total_ms() const {
+  double total = 0.0;
+  for (const auto& [stage, ms] : ms_per_stage) {
+    total += ms;
+  }
+  return total;
+}
+
+StepResult step_from_vro(const io::Frame& frame, const frontend::VroResult& vro) {
+  StepResult step;
+  step.timestamp = frame.timestamp;
+  step.vro_failed = vro.failed();
+  step.vro_status = frontend::to_string(vro.status);
+  step.keypoints = vro.keypoints;
+  step.matches = vro.matches;
+  step.inliers = vro.inliers;
+  step.ms_per_stage = {{"features", vro.timing.features_ms},
+                       {"matching", vro.timing.matching_ms},
+                       {"ransac", vro.timing.ransac_ms},
+                       {"covariance", vro.timing.covariance_ms}};
+  return step;
+}
+
+}  // namespace ekfslam::pipeline

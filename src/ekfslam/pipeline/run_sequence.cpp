@@ -1,0 +1,143 @@
+#include "ekfslam/pipeline/run_sequence.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/core/quaternion.hpp"
+#include "ekfslam/pipeline/vro_estimator.hpp"
+
+namespace ekfslam::pipeline {
+namespace {
+
+double ms_between(std::chrono::steady_clock::time_point a,
+                  std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) {
+    out += (out.empty() ? "" : ", ") + n;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> method_names() {
+  return {"vro"};
+}
+
+std::unique_ptr<Estimator> make_estimator(const std::string& method, const MethodConfig& config,
+                                          const core::Pose& T_world_cam0, std::uint64_t seed) {
+  if (method == "vro") {
+    return std::make_unique<VroEstimator>(config.vro, T_world_cam0, seed);
+  }
+  throw ConfigError("unknown method '" + method + "' (known: " + joined(method_names()) + ")");
+}
+
+core::Pose initial_pose(const io::Dataset& dataset, std::size_t first_frame,
+                        const PipelineConfig& config) {
+  const auto& truth = dataset.ground_truth();
+  if (truth && !truth->empty() && first_frame < dataset.size()) {
+    const double t = dataset.timestamp(first_frame);
+    const auto nearest = std::min_element(truth->begin(), truth->end(), [t](auto& a, auto& b) {
+      return std::abs(a.timestamp - t) < std::abs(b.timestamp - t);
+    });
+    if (std::abs(nearest->timestamp - t) <= config.max_time_difference_s) {
+      return nearest->T_world_cam;
+    }
+  }
+  core::Pose T;
+  T.q = core::quat_from_rotation_vector(
+      Vec3(config.mounting_tilt_deg * std::numbers::pi / 180.0, 0.0, 0.0));
+  return T;
+}
+
+FrameRange parse_frame_range(const std::string& text) {
+  const auto colon = text.find(':');
+  auto parse_index = [&](const std::string& part, std::size_t fallback) -> std::size_t {
+    if (part.empty()) {
+      return fallback;
+    }
+    std::size_t used = 0;
+    long long value = -1;
+    try {
+      value = std::stoll(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || value < 0) {
+      throw ConfigError("--frames '" + text + "': expected A:B with frame indices A < B");
+    }
+    return static_cast<std::size_t>(value);
+  };
+  if (colon == std::string::npos) {
+    throw ConfigError("--frames '" + text + "': expected A:B, A: or :B");
+  }
+  FrameRange range;
+  range.begin = parse_index(text.substr(0, colon), 0);
+  range.end = parse_index(text.substr(colon + 1), range.end);
+  if (range.end <= range.begin) {
+    throw ConfigError("--frames '" + text + "': the end must be after the start");
+  }
+  return range;
+}
+
+RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameRange range,
+                        RunObserver& observer) {
+  RunSummary summary;
+  summary.method = estimator.name();
+  range.end = std::min(range.end, dataset.size());
+  if (range.begin >= range.end) {
+    throw ConfigError("the frame range starts at " + std::to_string(range.begin) +
+                      " but the dataset has " + std::to_string(dataset.size()) + " frames");
+  }
+  summary.frames = range.end - range.begin;
+
+  double process_ms = 0.0, load_ms = 0.0;
+  std::vector<std::pair<std::string, double>> stage_sums;
+  for (std::size_t i = range.begin; i < range.end; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::optional<io::Frame> frame;
+    try {
+      frame.emplace(dataset.frame(i));
+    } catch (const InputError& e) {
+      ++summary.frame_errors;
+      observer.on_frame_error(i, dataset.timestamp(i), e.what());
+      continue;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    const StepResult step = estimator.process(*frame);
+    const auto t2 = std::chrono::steady_clock::now();
+    load_ms += ms_between(t0, t1);
+    process_ms += ms_between(t1, t2);
+    ++summary.steps;
+    summary.vro_failures += step.vro_failed ? 1 : 0;
+    for (const auto& [stage, ms] : step.ms_per_stage) {
+      auto it = std::find_if(stage_sums.begin(), stage_sums.end(),
+                             [&](const auto& s) { return s.first == stage; });
+      if (it == stage_sums.end()) {
+        stage_sums.emplace_back(stage, ms);
+      } else {
+        it->second += ms;
+      }
+    }
+    observer.on_step(i, step);
+  }
+  if (summary.steps > 0) {
+    const double n = static_cast<double>(summary.steps);
+    summary.ms_per_frame = process_ms / n;
+    summary.load_ms_per_frame = load_ms / n;
+    summary.fps = summary.ms_per_frame > 0.0 ? 1000.0 / summary.ms_per_frame : 0.0;
+    for (auto& [stage, sum] : stage_sums) {
+      summary.ms_per_stage.emplace_back(stage, sum / n);
+    }
+  }
+  return summary;
+}
+
+}  // namespace ekfslam::pipeline

@@ -1,0 +1,66 @@
+#pragma once
+// Runs an estimator over a dataset (or a range of its frames) and reports each step.
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ekfslam/io/dataset.hpp"
+#include "ekfslam/pipeline/estimator.hpp"
+#include "ekfslam/pipeline/pipeline_config.hpp"
+
+namespace ekfslam::pipeline {
+
+/// The methods `ekfslam run --method` accepts.
+std::vector<std::string> method_names();
+
+/// Builds the estimator of `method`; throws ConfigError naming the known methods for an
+/// unknown one, and for an invalid configuration.
+std::unique_ptr<Estimator> make_estimator(const std::string& method, const MethodConfig& config,
+                                          const core::Pose& T_world_cam0, std::uint64_t seed);
+
+/// The pose of frame `first_frame`: the ground-truth pose at its timestamp when the dataset
+/// has ground truth there (so trajectories are directly comparable), else identity rotated
+/// by the mounting tilt (SPEC §1).
+core::Pose initial_pose(const io::Dataset& dataset, std::size_t first_frame,
+                        const PipelineConfig& config);
+
+/// Frames [begin, end) of a dataset; end is clamped to its size.
+struct FrameRange {
+  std::size_t begin = 0;
+  std::size_t end = std::numeric_limits<std::size_t>::max();
+};
+
+/// Parses "A:B", "A:" or ":B" (frame indices, B exclusive); throws ConfigError otherwise.
+FrameRange parse_frame_range(const std::string& text);
+
+/// Told about every frame of a run, in order.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_step(std::size_t frame_index, const StepResult& step) = 0;
+  /// A frame that could not be loaded (corrupt or missing file): it gets no pose.
+  virtual void on_frame_error(std::size_t frame_index, double timestamp,
+                              const std::string& message) = 0;
+};
+
+struct RunSummary {
+  std::string method;
+  std::size_t frames = 0;        ///< frames in the range
+  std::size_t steps = 0;         ///< frames processed (with a pose)
+  std::size_t frame_errors = 0;  ///< frames that failed to load
+  std::size_t vro_failures = 0;
+  double ms_per_frame = 0.0;       ///< mean time of Estimator::process
+  double load_ms_per_frame = 0.0;  ///< mean time to read a frame from disk
+  StageTimes ms_per_stage;         ///< mean per stage
+  double fps = 0.0;                ///< 1000 / ms_per_frame
+};
+
+/// Runs `estimator` over the frames of `range`, telling `observer` about each.
+RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameRange range,
+                        RunObserver& observer);
+
+}  // namespace ekfslam::pipeline

@@ -1,0 +1,107 @@
+#include "ekfslam/pipeline/run_writer.hpp"
+
+#include <system_error>
+
+#include "ekfslam/core/error.hpp"
+
+namespace ekfslam::pipeline {
+namespace {
+
+nlohmann::json stage_times_to_json(const StageTimes& times) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [stage, ms] : times) {
+    out[stage] = ms;
+  }
+  return out;
+}
+
+bool is_finite(const core::Pose& T) {
+  return T.t.allFinite() && T.q.allFinite();
+}
+
+}  // namespace
+
+nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
+  nlohmann::json j;
+  j["index"] = frame_index;
+  j["timestamp"] = step.timestamp;
+  j["keypoints"] = step.keypoints;
+  j["matches"] = step.matches;
+  j["inliers"] = step.inliers;
+  j["vro_status"] = step.vro_status;
+  j["vro_failed"] = step.vro_failed;
+  j["ms_per_stage"] = stage_times_to_json(step.ms_per_stage);
+  j["ms_total"] = step.total_ms();
+  if (is_finite(step.T_world_cam)) {
+    const auto& t = step.T_world_cam.t;
+    const auto& q = step.T_world_cam.q;
+    j["position"] = {t.x(), t.y(), t.z()};
+    j["orientation_wxyz"] = {q[0], q[1], q[2], q[3]};
+  } else {
+    j["pose_invalid"] = true;
+  }
+  if (step.pose_covariance) {
+    const Eigen::Matrix<double, 7, 1> diag = step.pose_covariance->diagonal();
+    j["pose_covariance_diagonal"] = std::vector<double>(diag.data(), diag.data() + diag.size());
+  }
+  return j;
+}
+
+nlohmann::json summary_to_json(const RunSummary& s, const nlohmann::json& extra) {
+  nlohmann::json j;
+  j["method"] = s.method;
+  j["frames"] = s.frames;
+  j["steps"] = s.steps;
+  j["frame_errors"] = s.frame_errors;
+  j["vro_failures"] = s.vro_failures;
+  j["ms_per_frame"] = s.ms_per_frame;
+  j["load_ms_per_frame"] = s.load_ms_per_frame;
+  j["ms_per_stage"] = stage_times_to_json(s.ms_per_stage);
+  j["fps"] = s.fps;
+  for (const auto& [key, value] : extra.items()) {
+    j[key] = value;
+  }
+  return j;
+}
+
+RunWriter::RunWriter(const std::filesystem::path& out_dir) : dir_(out_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_)) {
+    throw InputError("cannot create the output folder '" + dir_.string() + "': " +
+                     (ec ? ec.message() : "not a folder") + " (give --out a folder you can write)");
+  }
+  log_.open(dir_ / "log.jsonl");
+  if (!log_) {
+    throw InputError("cannot write '" + (dir_ / "log.jsonl").string() +
+                     "' (give --out a folder you can write)");
+  }
+}
+
+void RunWriter::on_step(std::size_t frame_index, const StepResult& step) {
+  log_ << step_to_json(frame_index, step).dump() << '\n';
+  if (is_finite(step.T_world_cam)) {
+    trajectory_.push_back({step.timestamp, step.T_world_cam});
+  }
+}
+
+void RunWriter::on_frame_error(std::size_t frame_index, double timestamp,
+                               const std::string& message) {
+  nlohmann::json j;
+  j["index"] = frame_index;
+  j["timestamp"] = timestamp;
+  j["frame_error"] = message;
+  log_ << j.dump() << '\n';
+}
+
+void RunWriter::finish(const RunSummary& summary, const nlohmann::json& extra) {
+  log_.flush();
+  io::write_tum_trajectory(dir_ / "trajectory.txt", trajectory_);
+  std::ofstream out(dir_ / "summary.json");
+  out << summary_to_json(summary, extra).dump(2) << '\n';
+  if (!out || !log_) {
+    throw InputError("cannot write the run's files in '" + dir_.string() + "'");
+  }
+}
+
+}  // namespace ekfslam::pipeline

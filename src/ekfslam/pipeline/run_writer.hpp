@@ -1,0 +1,49 @@
+#pragma once
+// Writes what a run produced into its output folder:
+//   trajectory.txt  TUM trajectory (T_world_cam), one pose per processed frame
+//   log.jsonl       one JSON object per frame (see step_to_json)
+//   summary.json    the run's figures (RunSummary) plus what the caller adds (seed, config)
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "ekfslam/io/trajectory.hpp"
+#include "ekfslam/pipeline/run_sequence.hpp"
+
+namespace ekfslam::pipeline {
+
+/// The log line of one step: index, timestamp, keypoints, matches, inliers, vro_status,
+/// vro_failed, ms_per_stage, ms_total, the pose, and the pose covariance diagonal where the
+/// method has one.
+nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step);
+
+/// summary.json's content: every RunSummary field, then the entries of `extra`.
+nlohmann::json summary_to_json(const RunSummary& summary, const nlohmann::json& extra);
+
+class RunWriter : public RunObserver {
+ public:
+  /// Creates `out_dir` (and parents) and opens log.jsonl; throws InputError naming the
+  /// folder when it cannot be created or written.
+  explicit RunWriter(const std::filesystem::path& out_dir);
+
+  void on_step(std::size_t frame_index, const StepResult& step) override;
+  void on_frame_error(std::size_t frame_index, double timestamp,
+                      const std::string& message) override;
+
+  /// Writes trajectory.txt and summary.json.
+  void finish(const RunSummary& summary, const nlohmann::json& extra);
+
+  const io::Trajectory& trajectory() const { return trajectory_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::ofstream log_;
+  io::Trajectory trajectory_;
+};
+
+}  // namespace ekfslam::pipeline

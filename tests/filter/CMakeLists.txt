@@ -1,0 +1,4 @@
+ekfslam_add_test(test_filter
+  SOURCES test_models.cpp test_state_operations.cpp test_ekf_update.cpp
+          test_covariance_health.cpp test_nees.cpp
+  DEPS ekfslam::filter)

@@ -1,0 +1,85 @@
+#pragma once
+// Shared scenes for the filter tests: an SR4000-like camera, random poses, random
+// positive-definite covariances and random states whose features lie in view.
+
+#include <cstddef>
+
+#include "ekfslam/camera/pinhole_camera.hpp"
+#include "ekfslam/core/quaternion.hpp"
+#include "ekfslam/core/random.hpp"
+#include "ekfslam/filter/ekf_state.hpp"
+
+namespace ekfslam::filter::test {
+
+/// 176×144 px, ~43.6°×34.6° field of view, with or without distortion.
+inline camera::PinholeCamera sr4000_camera(bool distorted = true) {
+  camera::CameraIntrinsics in;
+  in.width = 176;
+  in.height = 144;
+  in.fx = 220.0;
+  in.fy = 225.0;
+  in.cx = 88.3;
+  in.cy = 71.2;
+  if (distorted) {
+    in.k1 = -0.28;
+    in.k2 = 0.07;
+    in.p1 = 1e-3;
+    in.p2 = -5e-4;
+  }
+  return camera::PinholeCamera(in);
+}
+
+inline Quat random_unit_quat(core::RandomSource& rng) {
+  return Quat(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized();
+}
+
+inline core::Pose random_pose(core::RandomSource& rng) {
+  return core::Pose{rng.normal_vec3(2.0), random_unit_quat(rng)};
+}
+
+/// A camera-frame point well inside the field of view, 1–6 m away.
+inline Vec3 random_point_in_view(core::RandomSource& rng) {
+  const double z = rng.uniform(1.0, 6.0);
+  return {rng.uniform(-0.3, 0.3) * z, rng.uniform(-0.25, 0.25) * z, z};
+}
+
+/// A dense, correlated, positive-definite n×n covariance: pose entries ~(5 cm)², (0.01)²,
+/// feature entries ~(10 cm)².
+inline MatX random_covariance(core::RandomSource& rng, Eigen::Index n) {
+  MatX A(n, n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const double scale = r < 3 ? 0.05 : (r < 7 ? 0.01 : 0.1);
+    for (Eigen::Index c = 0; c < n; ++c) {
+      A(r, c) = scale * rng.normal();
+    }
+  }
+  MatX P = A * A.transpose() / static_cast<double>(n);
+  P.diagonal().array() += 1e-6;
+  return (0.5 * (P + P.transpose())).eval();  // exactly symmetric
+}
+
+/// A state with m features in view of a random camera pose and a random dense P.
+inline EkfState random_state(core::RandomSource& rng, std::size_t m) {
+  const core::Pose T_world_cam = random_pose(rng);
+  EkfState state;
+  state.x.resize(feature_offset(m));
+  state.x.head<kPoseSize>() = to_vector(T_world_cam);
+  for (std::size_t i = 0; i < m; ++i) {
+    state.x.segment<3>(feature_offset(i)) = T_world_cam.transform(random_point_in_view(rng));
+    FeatureInfo info;
+    info.id = state.next_feature_id++;
+    info.descriptor_ref = 100 + i;
+    state.features.push_back(info);
+  }
+  state.P = random_covariance(rng, state.dimension());
+  return state;
+}
+
+/// The full-state Jacobian that is the identity except for a 4×4 block on q.
+inline MatX identity_except_quat(Eigen::Index n, const Mat4& J_q) {
+  MatX J = MatX::Identity(n, n);
+  J.block<4, 4>(kQuatOffset, kQuatOffset) = J_q;
+  return J;
+}
+
+}  // namespace ekfslam::filter::test

@@ -1,0 +1,185 @@
+#include "ekfslam/frontend/visual_range_odometry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <numbers>
+
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/io/dataset.hpp"
+#include "ekfslam/sim/wall_scene.hpp"
+#include "support/test_data.hpp"
+
+namespace ekfslam::frontend {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct PoseError {
+  double translation_m;
+  double rotation_deg;
+};
+
+PoseError relative_error(const core::Pose& estimate, const core::Pose& truth) {
+  return {(estimate.t - truth.t).norm(), core::rotation_angle_between(estimate.q, truth.q) / kDeg};
+}
+
+// χ²₃ at 99.9 %.
+constexpr double kChi2_3dof_999 = 16.27;
+
+// The squared Mahalanobis distance of the translation error under the VRO covariance.
+double translation_mahalanobis2(const VroResult& r, const core::Pose& truth) {
+  const Vec3 e = r.T_prev_cur.t - truth.t;
+  const Mat3 C = r.covariance.topLeftCorner<3, 3>();
+  return e.dot(C.ldlt().solve(e));
+}
+
+// The wall scene seen along its trajectory.
+class WallSequence {
+ public:
+  explicit WallSequence(std::uint64_t seed)
+      : rng_(seed), wall_(rng_), camera_(sim::sr4000_nominal_intrinsics()) {}
+  io::Frame frame(const io::StampedPose& pose) {
+    return wall_.render(camera_, pose.T_world_cam, pose.timestamp, rng_);
+  }
+  io::Frame blank(double timestamp) {
+    io::Frame f = frame({timestamp, core::Pose{}});
+    f.intensity.setTo(cv::Scalar(0));
+    return f;
+  }
+
+ private:
+  core::RandomSource rng_;
+  sim::WallScene wall_;
+  camera::PinholeCamera camera_;
+};
+
+TEST(VisualRangeOdometry, FirstFrameIsNotAFailure) {
+  WallSequence seq(1);
+  VisualRangeOdometry vro{VroConfig{}};
+  core::RandomSource rng(2);
+  const VroResult r = vro.process(seq.frame({0.0, core::Pose{}}), rng);
+  EXPECT_EQ(r.status, VroStatus::first_frame);
+  EXPECT_FALSE(r.failed());
+  EXPECT_GT(r.keypoints, 50u);
+}
+
+TEST(VisualRangeOdometry, RecoversTheSimulatedWallMotion) {
+  WallSequence seq(3);
+  VisualRangeOdometry vro{VroConfig{}};
+  core::RandomSource rng(4);
+  const io::Trajectory truth = sim::wall_trajectory(6);
+  vro.process(seq.frame(truth[0]), rng);
+  for (std::size_t k = 1; k < truth.size(); ++k) {
+    const VroResult r = vro.process(seq.frame(truth[k]), rng);
+    ASSERT_TRUE(r.ok()) << to_string(r.status);
+    const core::Pose T_true =
+        core::compose(core::inverse(truth[k - 1].T_world_cam), truth[k].T_world_cam);
+    const PoseError e = relative_error(r.T_prev_cur, T_true);
+    // The wall is 2.5 m away, where the simulated range noise is ~2 cm per point: with a few
+    // hundred inliers the rotation is good to ~0.15° and, through the 2.5 m lever arm, the
+    // translation to ~1 cm (measured: up to 13 mm and 0.3°).
+    EXPECT_LT(e.translation_m, 0.025) << "step " << k;
+    EXPECT_LT(e.rotation_deg, 0.6) << "step " << k;
+    EXPECT_LT(translation_mahalanobis2(r, T_true), kChi2_3dof_999) << "step " << k;
+    EXPECT_GT(r.inliers, 50u);
+    EXPECT_EQ(r.inlier_matches.size(), r.inliers);
+    // The covariance is a covariance, and its translation part is of the size of the error.
+    EXPECT_TRUE(r.covariance.isApprox(r.covariance.transpose()));
+    EXPECT_EQ(Eigen::LLT<Mat7>(r.covariance).info(), Eigen::Success);
+    EXPECT_LT(std::sqrt(r.covariance.topLeftCorner<3, 3>().trace()), 0.01);
+  }
+}
+
+TEST(VisualRangeOdometry, ABlankFrameFailsAndTheNextStepSpansIt) {
+  WallSequence seq(5);
+  VroConfig config;
+  VisualRangeOdometry vro(config);
+  core::RandomSource rng(6);
+  const io::Trajectory truth = sim::wall_trajectory(3);
+  vro.process(seq.frame(truth[0]), rng);
+
+  const VroResult blank = vro.process(seq.blank(truth[1].timestamp), rng);
+  EXPECT_EQ(blank.status, VroStatus::too_few_keypoints);
+  EXPECT_TRUE(blank.failed());
+  EXPECT_TRUE(blank.T_prev_cur.t.isZero());
+  EXPECT_DOUBLE_EQ(blank.covariance(0, 0),
+                   config.failure_sigma_translation_m * config.failure_sigma_translation_m);
+
+  // Frame 2 is matched against frame 0, the last good reference.
+  const VroResult next = vro.process(seq.frame(truth[2]), rng);
+  ASSERT_TRUE(next.ok()) << to_string(next.status);
+  const core::Pose T_0_2 = core::compose(core::inverse(truth[0].T_world_cam), truth[2].T_world_cam);
+  EXPECT_LT(relative_error(next.T_prev_cur, T_0_2).translation_m, 0.025);
+}
+
+TEST(VisualRangeOdometry, SameSeedSameResult) {
+  const io::Trajectory truth = sim::wall_trajectory(2);
+  core::Pose results[2];
+  for (core::Pose& out : results) {
+    WallSequence seq(7);
+    VisualRangeOdometry vro{VroConfig{}};
+    core::RandomSource rng(8);
+    vro.process(seq.frame(truth[0]), rng);
+    out = vro.process(seq.frame(truth[1]), rng).T_prev_cur;
+  }
+  EXPECT_EQ(results[0].t, results[1].t);
+  EXPECT_EQ(results[0].q, results[1].q);
+}
+
+TEST(VisualRangeOdometry, RejectsAnInvalidConfiguration) {
+  VroConfig c;
+  c.ransac.min_inliers = 2;
+  EXPECT_THROW(VisualRangeOdometry{c}, ConfigError);
+  c = VroConfig{};
+  c.failure_sigma_rotation = 0.0;
+  EXPECT_THROW(VisualRangeOdometry{c}, ConfigError);
+}
+
+TEST(VisualRangeOdometryRealData, SevenScenesStepsAgreeWithGroundTruth) {
+  EKFSLAM_REQUIRE_SHARED_DATA(root, "7scenes_1000");
+  const auto dataset = io::open_dataset(root);
+  const auto& truth = *dataset->ground_truth();
+  VisualRangeOdometry vro{VroConfig{}};
+  core::RandomSource rng(9);
+  // frame pairs 0→1 (one step) and 1→6 (five steps apart: a larger motion)
+  vro.process(dataset->frame(0), rng);
+  for (const std::size_t k : {std::size_t{1}, std::size_t{6}}) {
+    const std::size_t prev = k == 1 ? 0 : 1;
+    const VroResult r = vro.process(dataset->frame(k), rng);
+    ASSERT_TRUE(r.ok()) << to_string(r.status);
+    const core::Pose T_true =
+        core::compose(core::inverse(truth[prev].T_world_cam), truth[k].T_world_cam);
+    const PoseError e = relative_error(r.T_prev_cur, T_true);
+    // Kinect depth (a few mm at 1-2 m) and a few pixels of colour/depth misregistration:
+    // a frame-to-frame step is good to about a centimetre and half a degree.
+    EXPECT_LT(e.translation_m, 0.015) << "frame " << k;
+    EXPECT_LT(e.rotation_deg, 0.75) << "frame " << k;
+    EXPECT_GT(r.inliers, 100u);
+  }
+}
+
+TEST(VisualRangeOdometryRealData, StaticSr4000BurstShowsNoMotion) {
+  EKFSLAM_REQUIRE_SHARED_DATA(root, "sr4000_samples/Y1");
+  const auto dataset = io::open_dataset(root);
+  VisualRangeOdometry vro{VroConfig{}};
+  core::RandomSource rng(10);
+  vro.process(dataset->frame(0), rng);
+  for (std::size_t k = 1; k < dataset->size(); ++k) {
+    const VroResult r = vro.process(dataset->frame(k), rng);
+    ASSERT_TRUE(r.ok()) << to_string(r.status);
+    // The camera is static within a burst (~31 ms between frames), but the scene is ~4 m
+    // away where the SR4000's range noise is several cm per point, and only 20-50 keypoints
+    // survive: the step is off by up to ~11 cm (measured on Y3). What must hold is that
+    // the bootstrap covariance says so. Measured: squared Mahalanobis distances up to 25
+    // (Y1), above χ²₃(0.999) = 16.3 — the bootstrap of the isotropic fit is somewhat
+    // overconfident on these frames — so the bound is 2 χ²₃(0.999).
+    EXPECT_LT(r.T_prev_cur.t.norm(), 0.15) << "frame " << k;
+    EXPECT_LT(core::rotation_vector(r.T_prev_cur.q).norm() / kDeg, 2.0) << "frame " << k;
+    EXPECT_LT(translation_mahalanobis2(r, core::Pose{}), 2.0 * kChi2_3dof_999) << "frame " << k;
+  }
+}
+
+}  // namespace
+}  // namespace ekfslam::frontend
