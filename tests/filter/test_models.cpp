@@ -134,22 +134,22 @@ TEST(FeatureInitialization, InvertsTheObservationAndJacobiansMatchNumerical) {
 }
 
 TEST(FeatureInitialization, RangeSigmaIsOneCentimetrePlusHalfAPercent) {
-  const PointNoiseConfig config;
-  EXPECT_DOUBLE_EQ(range_sigma_m(0.0, config), 0.01);
-  EXPECT_DOUBLE_EQ(range_sigma_m(4.0, config), 0.03);
+  const camera::PointNoiseConfig config;
+  EXPECT_DOUBLE_EQ(camera::range_sigma_m(0.0, config), 0.01);
+  EXPECT_DOUBLE_EQ(camera::range_sigma_m(4.0, config), 0.03);
 }
 
 TEST(FeatureInitialization, PixelPointCovarianceIsTheBackProjectedNoise) {
   const camera::PinholeCamera camera = test::sr4000_camera();
-  PointNoiseConfig config;
+  camera::PointNoiseConfig config;
   config.pixel_sigma_px = 1.5;
   core::RandomSource rng(106);
   for (const camera::RangeType type : {camera::RangeType::radial, camera::RangeType::z_depth}) {
     for (int s = 0; s < kSamples; ++s) {
       const Vec2 pixel(rng.uniform(5.0, 170.0), rng.uniform(5.0, 138.0));
       const double range = rng.uniform(0.5, 8.0);
-      const std::optional<CameraPoint> point =
-          camera_point_from_pixel(camera, pixel, range, type, config);
+      const std::optional<camera::CameraPoint> point =
+          camera::camera_point_from_pixel(camera, pixel, range, type, config);
       ASSERT_TRUE(point.has_value());
       EXPECT_TRUE(point->p_cam.isApprox(*camera.back_project(pixel, range, type), 1e-12));
       const double s_r = 0.01 + 0.005 * range;
@@ -171,26 +171,26 @@ TEST(FeatureInitialization, PixelPointCovarianceIsTheBackProjectedNoise) {
 
 TEST(FeatureInitialization, SensorPointKeepsThePointWithTheSameNoiseModel) {
   const camera::PinholeCamera camera = test::sr4000_camera();
-  const PointNoiseConfig config;
+  const camera::PointNoiseConfig config;
   core::RandomSource rng(107);
   for (int s = 0; s < kSamples; ++s) {
     const Vec3 p_cam = random_point_in_view(rng);
     const Vec2 pixel = *camera.project(p_cam);
-    const std::optional<CameraPoint> radial =
-        camera_point_from_sensor(camera, p_cam, camera::RangeType::radial, config);
-    const std::optional<CameraPoint> z_depth =
-        camera_point_from_sensor(camera, p_cam, camera::RangeType::z_depth, config);
+    const std::optional<camera::CameraPoint> radial =
+        camera::camera_point_from_sensor(camera, p_cam, camera::RangeType::radial, config);
+    const std::optional<camera::CameraPoint> z_depth =
+        camera::camera_point_from_sensor(camera, p_cam, camera::RangeType::z_depth, config);
     ASSERT_TRUE(radial && z_depth);
     EXPECT_EQ(radial->p_cam, p_cam);
-    const CameraPoint from_pixel =
-        *camera_point_from_pixel(camera, pixel, p_cam.norm(), camera::RangeType::radial, config);
+    const camera::CameraPoint from_pixel = *camera::camera_point_from_pixel(
+        camera, pixel, p_cam.norm(), camera::RangeType::radial, config);
     EXPECT_TRUE(radial->covariance.isApprox(from_pixel.covariance, 1e-6));
-    const CameraPoint from_depth =
-        *camera_point_from_pixel(camera, pixel, p_cam.z(), camera::RangeType::z_depth, config);
+    const camera::CameraPoint from_depth = *camera::camera_point_from_pixel(
+        camera, pixel, p_cam.z(), camera::RangeType::z_depth, config);
     EXPECT_TRUE(z_depth->covariance.isApprox(from_depth.covariance, 1e-6));
   }
-  EXPECT_FALSE(
-      camera_point_from_sensor(camera, Vec3(0.0, 0.0, -1.0), camera::RangeType::radial, config));
+  EXPECT_FALSE(camera::camera_point_from_sensor(camera, Vec3(0.0, 0.0, -1.0),
+                                                camera::RangeType::radial, config));
 }
 
 }  // namespace

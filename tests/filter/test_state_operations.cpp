@@ -142,8 +142,8 @@ TEST(AddFeatures, OneByOneEqualsTheBatch) {
 TEST(AddFeatures, FromAnInitialStateGivesThePointCovariancePlusThePoseTerm) {
   const camera::PinholeCamera camera = test::sr4000_camera();
   EkfState state = make_initial_state(core::Pose{}, Mat7::Zero());
-  const CameraPoint point =
-      *camera_point_from_pixel(camera, Vec2(60.0, 50.0), 3.0, camera::RangeType::radial, {});
+  const camera::CameraPoint point = *camera::camera_point_from_pixel(camera, Vec2(60.0, 50.0), 3.0,
+                                                                     camera::RangeType::radial, {});
   add_feature(state, NewFeature{point.p_cam, point.covariance, 7});
   EXPECT_TRUE(state.p_world_feature(0).isApprox(point.p_cam, 1e-15));
   EXPECT_LT(max_abs_diff(state.P.bottomRightCorner<3, 3>(), point.covariance), 1e-18);

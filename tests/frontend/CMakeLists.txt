@@ -1,5 +1,5 @@
 ekfslam_add_test(test_frontend_geometry
-  SOURCES test_rigid_ransac.cpp test_bootstrap_covariance.cpp
+  SOURCES test_rigid_ransac.cpp test_bootstrap_covariance.cpp test_anisotropic_fit.cpp
   DEPS ekfslam::frontend)
 ekfslam_add_test(test_frontend_features
   SOURCES test_descriptors.cpp test_feature_extractor.cpp test_descriptor_matching.cpp

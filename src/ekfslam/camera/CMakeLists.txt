@@ -1,3 +1,3 @@
 ekfslam_add_module(camera
-  SOURCES pinhole_camera.cpp
+  SOURCES pinhole_camera.cpp point_noise.cpp
   DEPS ekfslam::core)

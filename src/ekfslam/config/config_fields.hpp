@@ -49,6 +49,13 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("intensity_gamma", f.intensity.gamma, 1e-3, 100.0);
   });
 
+  camera::PointNoiseConfig& n = c.method.vro.features.point_noise;
+  v.section("point_noise", [&] {
+    v.number("pixel_sigma_px", n.pixel_sigma_px, 1e-6, 100.0);
+    v.number("range_sigma_base_m", n.range_sigma_base_m, 1e-6, 10.0);
+    v.number("range_sigma_ratio", n.range_sigma_ratio, 0.0, 1.0);
+  });
+
   frontend::MatchConfig& m = c.method.vro.matching;
   v.section("matching", [&] {
     v.number("ratio", m.ratio, 1e-6, 1.0);
@@ -72,6 +79,9 @@ void visit_fields(Visitor& v, Config& c) {
   });
 
   v.section("vro", [&] {
+    v.choice("fit", c.method.vro.fit,
+             ChoiceNames<frontend::VroFit>{{"horn", frontend::VroFit::horn},
+                                           {"anisotropic", frontend::VroFit::anisotropic}});
     v.number("failure_sigma_translation_m", c.method.vro.failure_sigma_translation_m, 1e-6, 100.0);
     v.number("failure_sigma_rotation", c.method.vro.failure_sigma_rotation, 1e-6, 10.0);
   });

@@ -1,47 +1,13 @@
 #pragma once
-// Feature initialization (SPEC §6), pure: a camera-frame point with its measurement
-// covariance, and its world point with the Jacobians add_feature() needs.
-//
-//   f = r + R(q) p_cam
-//   Σ_pcam = J_pcam_uvr diag(σ_px², σ_px², σ_range²) J_pcam_uvrᵀ,  σ_range = a + b · range
+// Feature initialization (SPEC §6), pure: the world point of a camera-frame point (whose
+// measurement covariance camera/point_noise.hpp gives) with the Jacobians add_feature()
+// needs:  f = r + R(q) p_cam.
 
-#include <optional>
-
-#include "ekfslam/camera/pinhole_camera.hpp"
+#include "ekfslam/camera/point_noise.hpp"
 #include "ekfslam/core/pose.hpp"
 #include "ekfslam/filter/ekf_state.hpp"
 
 namespace ekfslam::filter {
-
-/// Measurement noise of a back-projected point (SPEC §4.B, §6 [choices]).
-struct PointNoiseConfig {
-  double pixel_sigma_px = 1.0;       ///< σ of u and v
-  double range_sigma_base_m = 0.01;  ///< σ_range = base + ratio · range
-  double range_sigma_ratio = 0.005;
-};
-
-/// σ_range at a given range [m].
-double range_sigma_m(double range_m, const PointNoiseConfig& config);
-
-/// A camera-frame point and its 3×3 measurement covariance.
-struct CameraPoint {
-  Vec3 p_cam = Vec3::Zero();
-  Mat3 covariance = Mat3::Zero();
-};
-
-/// Back-projects a pixel at a measured range (radial or z depth) and propagates the pixel and
-/// range noise through back_project's Jacobian. std::nullopt when back_project fails.
-std::optional<CameraPoint> camera_point_from_pixel(const camera::PinholeCamera& camera,
-                                                   const Vec2& pixel, double range,
-                                                   camera::RangeType range_type,
-                                                   const PointNoiseConfig& config);
-
-/// A point the sensor gives directly (SR4000): kept as it is, with the covariance of the same
-/// noise model along the back-projection Jacobian evaluated at the point's own pixel and range
-/// (|p| for radial, z for z depth). std::nullopt when the point does not project.
-std::optional<CameraPoint> camera_point_from_sensor(const camera::PinholeCamera& camera,
-                                                    const Vec3& p_cam, camera::RangeType range_type,
-                                                    const PointNoiseConfig& config);
 
 /// f = r + R(q) p_cam, with J_f_pose = ∂f/∂[r; q] (3×7) and J_f_pcam = ∂f/∂p_cam (3×3).
 Vec3 feature_from_camera_point(const core::Pose& T_world_cam, const Vec3& p_cam,

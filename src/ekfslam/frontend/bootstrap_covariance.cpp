@@ -3,16 +3,19 @@
 #include <stdexcept>
 
 #include "ekfslam/core/rigid_fit.hpp"
+#include "ekfslam/frontend/anisotropic_fit.hpp"
 
 namespace ekfslam::frontend {
 
 std::optional<Mat7> bootstrap_covariance(std::span<const Vec3> src, std::span<const Vec3> dst,
                                          const core::Pose& estimate, const BootstrapConfig& config,
-                                         core::RandomSource& rng) {
+                                         core::RandomSource& rng, std::span<const Mat3> src_cov,
+                                         std::span<const Mat3> dst_cov) {
   using Vec7 = Eigen::Matrix<double, 7, 1>;
   const std::size_t n = src.size();
-  if (dst.size() != n) {
-    throw std::invalid_argument("bootstrap_covariance: src and dst differ in size");
+  const bool weighted = !src_cov.empty() || !dst_cov.empty();
+  if (dst.size() != n || (weighted && (src_cov.size() != n || dst_cov.size() != n))) {
+    throw std::invalid_argument("bootstrap_covariance: src, dst and covariances differ in size");
   }
   if (n < 3 || config.resamples < 2) {
     return std::nullopt;
@@ -21,6 +24,8 @@ std::optional<Mat7> bootstrap_covariance(std::span<const Vec3> src, std::span<co
   // SPEC §2.6: resample the pairs with replacement, refit, collect [Δr, Δq]. Buffers reused.
   std::vector<Vec3> resampled_src(n);
   std::vector<Vec3> resampled_dst(n);
+  std::vector<Mat3> resampled_src_cov(weighted ? n : 0);
+  std::vector<Mat3> resampled_dst_cov(weighted ? n : 0);
   std::vector<Vec7> samples;
   samples.reserve(config.resamples);
   for (std::size_t b = 0; b < config.resamples; ++b) {
@@ -28,8 +33,16 @@ std::optional<Mat7> bootstrap_covariance(std::span<const Vec3> src, std::span<co
       const std::size_t j = rng.uniform_index(n);
       resampled_src[i] = src[j];
       resampled_dst[i] = dst[j];
+      if (weighted) {
+        resampled_src_cov[i] = src_cov[j];
+        resampled_dst_cov[i] = dst_cov[j];
+      }
     }
-    const std::optional<core::Pose> T = core::fit_rigid_transform(resampled_src, resampled_dst);
+    std::optional<core::Pose> T = core::fit_rigid_transform(resampled_src, resampled_dst);
+    if (T && weighted) {
+      T = refine_rigid_transform(resampled_src, resampled_dst, resampled_src_cov, resampled_dst_cov,
+                                 *T);
+    }
     if (!T) {
       continue;  // degenerate resample (e.g. too few distinct pairs drawn)
     }

@@ -262,17 +262,19 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
 
     Keypoint keypoint;
     keypoint.pixel = Vec2(kp.pt.x, kp.pt.y);
-    if (sensor_point) {
-      const cv::Vec3f& p = *sensor_point;
-      keypoint.p_cam = Vec3(p[0], p[1], p[2]);
-    } else {
-      const auto p = frame.camera.back_project(keypoint.pixel, range, frame.range_type);
-      if (!p) {
-        ++out.dropped_invalid_range;
-        continue;
-      }
-      keypoint.p_cam = *p;
+    const std::optional<camera::CameraPoint> point =
+        sensor_point
+            ? camera::camera_point_from_sensor(
+                  frame.camera, Vec3((*sensor_point)[0], (*sensor_point)[1], (*sensor_point)[2]),
+                  frame.range_type, config_.point_noise)
+            : camera::camera_point_from_pixel(frame.camera, keypoint.pixel, range, frame.range_type,
+                                              config_.point_noise);
+    if (!point) {
+      ++out.dropped_invalid_range;
+      continue;
     }
+    keypoint.p_cam = point->p_cam;
+    keypoint.p_cam_covariance = point->covariance;
     keypoint.range = range;
     keypoint.response = kp.response;
     keypoint.size = kp.size;

@@ -7,6 +7,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "ekfslam/camera/point_noise.hpp"
 #include "ekfslam/frontend/features.hpp"
 #include "ekfslam/io/frame.hpp"
 
@@ -31,6 +32,8 @@ struct FeatureConfig {
   double sift_edge_threshold = 10.0;      ///< OpenCV's default
   int sift_octave_layers = 3;             ///< OpenCV's default
   IntensityMapping intensity;
+  /// Noise of a keypoint's 3-D point (its p_cam_covariance).
+  camera::PointNoiseConfig point_noise;
 };
 
 /// Maps a CV_8UC1 or CV_16UC1 intensity image to CV_8UC1 for the detector (see

@@ -58,7 +58,9 @@ class Descriptors {
 struct Keypoint {
   Vec2 pixel = Vec2::Zero();  ///< (u, v), pixel centres at integers
   Vec3 p_cam = Vec3::Zero();  ///< metres, camera frame (x right, y down, z forward)
-  double range = 0.0;         ///< the range image's value at the pixel (metres)
+  /// Measurement covariance of p_cam (camera/point_noise.hpp: pixel and range noise).
+  Mat3 p_cam_covariance = Mat3::Identity();
+  double range = 0.0;  ///< the range image's value at the pixel (metres)
   float response = 0.0f;
   float size = 0.0f;
   float angle = 0.0f;

@@ -52,8 +52,13 @@ struct BootstrapConfig {
 /// plus the diagonal floor (floor² added) so it is never singular. Degenerate resamples
 /// are skipped; std::nullopt if fewer than half of them succeed (or fewer than 2, or fewer
 /// than 3 pairs). Throws std::invalid_argument if the sizes of src and dst differ.
+///
+/// With per-point covariances (src_cov, dst_cov non-empty, one per pair), each resample is
+/// fitted as `estimate` was: Horn, then refine_rigid_transform (anisotropic_fit.hpp).
 std::optional<Mat7> bootstrap_covariance(std::span<const Vec3> src, std::span<const Vec3> dst,
                                          const core::Pose& estimate, const BootstrapConfig& config,
-                                         core::RandomSource& rng);
+                                         core::RandomSource& rng,
+                                         std::span<const Mat3> src_cov = {},
+                                         std::span<const Mat3> dst_cov = {});
 
 }  // namespace ekfslam::frontend

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/frontend/anisotropic_fit.hpp"
 
 namespace ekfslam::frontend {
 namespace {
@@ -144,25 +145,44 @@ VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSourc
     return failure(VroStatus::too_few_inliers, result);
   }
 
-  // SPEC §2.6: bootstrap covariance over the inlier pairs.
+  // The inlier pairs, with their points' covariances for the anisotropic fit.
   t0 = std::chrono::steady_clock::now();
+  const bool anisotropic = config_.fit == VroFit::anisotropic;
   std::vector<Vec3> src_in, dst_in;
+  std::vector<Mat3> src_cov, dst_cov;
   src_in.reserve(ransac.inliers.size());
   dst_in.reserve(ransac.inliers.size());
   result.inlier_matches.reserve(ransac.inliers.size());
   for (const std::size_t i : ransac.inliers) {
+    const Match& m = matches[i];
     src_in.push_back(src[i]);
     dst_in.push_back(dst[i]);
-    result.inlier_matches.push_back(matches[i]);
+    result.inlier_matches.push_back(m);
+    if (anisotropic) {
+      src_cov.push_back(current_.keypoints[m.current].p_cam_covariance);
+      dst_cov.push_back(previous_.keypoints[m.previous].p_cam_covariance);
+    }
   }
+  core::Pose T_prev_cur = ransac.T_dst_src;
+  if (anisotropic) {
+    const auto refined = refine_rigid_transform(src_in, dst_in, src_cov, dst_cov, T_prev_cur);
+    if (!refined) {
+      return failure(VroStatus::degenerate, result);
+    }
+    T_prev_cur = *refined;
+  }
+  result.timing.ransac_ms += ms_since(t0);
+
+  // SPEC §2.6: bootstrap covariance over the inlier pairs.
+  t0 = std::chrono::steady_clock::now();
   const auto covariance =
-      bootstrap_covariance(src_in, dst_in, ransac.T_dst_src, config_.bootstrap, rng);
+      bootstrap_covariance(src_in, dst_in, T_prev_cur, config_.bootstrap, rng, src_cov, dst_cov);
   result.timing.covariance_ms = ms_since(t0);
   if (!covariance) {
     return failure(VroStatus::no_covariance, result);
   }
   result.status = VroStatus::ok;
-  result.T_prev_cur = ransac.T_dst_src;
+  result.T_prev_cur = T_prev_cur;
   result.covariance = *covariance;
   return result;
 }

@@ -17,7 +17,14 @@
 
 namespace ekfslam::frontend {
 
+/// How the pose change is fitted to the RANSAC inliers (and to each bootstrap resample).
+enum class VroFit {
+  horn,         ///< isotropic least squares (SPEC §2.4)
+  anisotropic,  ///< Horn, then Gauss–Newton on the points' ray-aligned noise (beyond the paper)
+};
+
 struct VroConfig {
+  VroFit fit = VroFit::horn;
   FeatureConfig features;
   MatchConfig matching;
   RansacConfig ransac;
