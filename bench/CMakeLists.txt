@@ -2,3 +2,8 @@ find_package(benchmark REQUIRED)
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE ekfslam::camera ekfslam::core benchmark::benchmark)
 ekfslam_set_warnings(bench_core)
+
+add_executable(bench_vro bench_vro.cpp)
+target_link_libraries(bench_vro PRIVATE ekfslam::frontend ekfslam::sim ekfslam::io benchmark::benchmark)
+target_compile_definitions(bench_vro PRIVATE EKFSLAM_DEFAULT_DATA_DIR="${EKFSLAM_DATA_DIR}")
+ekfslam_set_warnings(bench_vro)

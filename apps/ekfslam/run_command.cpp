@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <opencv2/core/utility.hpp>
+
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -24,6 +26,7 @@ struct RunOptions {
   std::uint64_t seed = 0;
   std::string frames;
   std::string out;
+  int threads = 1;
 };
 
 // Writes the run's files and, when stderr is a terminal, draws a progress bar.
@@ -66,6 +69,7 @@ class RunProgress : public pipeline::RunObserver {
 };
 
 int run_run(const RunOptions& opt) {
+  cv::setNumThreads(opt.threads);
   const config::Config cfg =
       opt.config_file.empty() ? config::Config{} : config::load_config(opt.config_file);
   pipeline::FrameRange range;
@@ -87,6 +91,7 @@ int run_run(const RunOptions& opt) {
   extra["seed"] = opt.seed;
   extra["dataset"] = dataset->root().string();
   extra["first_frame"] = range.begin;
+  extra["threads"] = opt.threads;
   extra["config"] = config::config_to_json(cfg);
   writer.finish(summary, extra);
 
@@ -116,6 +121,10 @@ Subcommand add_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--frames", opt->frames, "Frame range A:B (B exclusive; A: or :B)");
   cmd->add_option("--out", opt->out, "Output folder (created if missing)")->required();
+  cmd->add_option("--threads", opt->threads,
+                  "Threads OpenCV may use (1 = one core, as the timing targets; 0 = all)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   return {cmd, [opt] { return run_run(*opt); }};
 }
 

@@ -356,3 +356,50 @@ TEST(FeatureExtractorRealData, Sr4000FrameGivesKeypoints) {
 
 }  // namespace
 }  // namespace ekfslam::frontend
+
+namespace ekfslam::frontend {
+namespace {
+
+TEST(FeatureExtractorScaling, DownscaledDetectionMapsKeypointsBackToFullResolution) {
+  // B is A upscaled 2×: detecting on B downscaled to 320 px must find A's keypoints at
+  // their full-resolution pixels, x_B = 2 x_A + 0.5 (pixel centres).
+  const cv::Mat a = test::blob_texture(41);
+  cv::Mat b;
+  cv::resize(a, b, cv::Size(), 2.0, 2.0, cv::INTER_LINEAR);
+  camera::CameraIntrinsics K = test::scene_intrinsics();
+  K.width *= 2;
+  K.height *= 2;
+  K.fx *= 2;
+  K.fy *= 2;
+  K.cx = 2 * K.cx + 0.5;
+  K.cy = 2 * K.cy + 0.5;
+  io::Frame frame_b{camera::PinholeCamera(K)};
+  frame_b.intensity = b;
+  frame_b.range = cv::Mat(b.size(), CV_32FC1, cv::Scalar(test::kSceneRange));
+
+  FeatureConfig full;
+  full.detection_max_width = 0;
+  const FrameFeatures fa = FeatureExtractor(full).extract(test::plane_frame(a));
+  const FrameFeatures fb = FeatureExtractor(FeatureConfig{}).extract(frame_b);  // max 320
+  ASSERT_GT(fb.keypoints.size(), 50u);
+  std::size_t found = 0;
+  for (const Keypoint& kb : fb.keypoints) {
+    const Vec2 in_a = (kb.pixel + Vec2(0.5, 0.5)) / 2.0 - Vec2(0.5, 0.5);
+    for (const Keypoint& ka : fa.keypoints) {
+      if ((ka.pixel - in_a).norm() < 0.15) {
+        ++found;
+        break;
+      }
+    }
+  }
+  // Measured: 66 % within 0.15 px with the pixel-centre mapping, 4 % without the ±0.5.
+  EXPECT_GT(static_cast<double>(found), 0.5 * static_cast<double>(fb.keypoints.size()))
+      << found << " of " << fb.keypoints.size();
+  // and the 3-D points follow the full-resolution camera: the plane at kSceneRange
+  for (const Keypoint& kb : fb.keypoints) {
+    EXPECT_NEAR(kb.p_cam.z(), test::kSceneRange, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace ekfslam::frontend

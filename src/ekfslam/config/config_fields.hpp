@@ -47,6 +47,7 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("intensity_low_percentile", f.intensity.low_percentile, 0.0, 100.0);
     v.number("intensity_high_percentile", f.intensity.high_percentile, 0.0, 100.0);
     v.number("intensity_gamma", f.intensity.gamma, 1e-3, 100.0);
+    v.integer("detection_max_width", f.detection_max_width, 0, 100000);
   });
 
   camera::PointNoiseConfig& n = c.method.vro.features.point_noise;

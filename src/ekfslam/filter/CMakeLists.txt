@@ -1,4 +1,6 @@
 ekfslam_add_module(filter
   SOURCES ekf_state.cpp motion_model.cpp observation_model.cpp feature_initialization.cpp
           state_operations.cpp ekf_update.cpp covariance_health.cpp
-  DEPS ekfslam::camera ekfslam::core)
+          individual_compatibility.cpp filter_ransac.cpp
+          consistency_monitor.cpp map_management.cpp
+  DEPS ekfslam::feature_types ekfslam::camera ekfslam::core)

@@ -1,5 +1,11 @@
+# The feature types (Descriptors, Keypoint, FrameFeatures, Match) form their own OpenCV-free
+# library, so that filter/ can match descriptors without linking OpenCV.
+ekfslam_add_module(feature_types
+  SOURCES features.cpp
+  DEPS ekfslam::core)
+
 ekfslam_add_module(frontend
-  SOURCES features.cpp feature_extractor.cpp descriptor_matching.cpp rigid_ransac.cpp
-          bootstrap_covariance.cpp visual_range_odometry.cpp
-          anisotropic_fit.cpp
-  DEPS ekfslam::io ekfslam::camera ekfslam::core opencv_core opencv_imgproc opencv_features2d)
+  SOURCES feature_extractor.cpp descriptor_matching.cpp rigid_ransac.cpp
+          bootstrap_covariance.cpp visual_range_odometry.cpp anisotropic_fit.cpp
+  DEPS ekfslam::feature_types ekfslam::io ekfslam::camera ekfslam::core
+       opencv_core opencv_imgproc opencv_features2d)

@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "ekfslam/core/error.hpp"
 
@@ -48,6 +49,8 @@ void validate(const FeatureConfig& c) {
           "FeatureConfig.sift_edge_threshold", "finite and > 0", c.sift_edge_threshold);
   require(c.sift_octave_layers >= 1, "FeatureConfig.sift_octave_layers", ">= 1",
           c.sift_octave_layers);
+  require(c.detection_max_width >= 0, "FeatureConfig.detection_max_width", ">= 0 (0 = never)",
+          c.detection_max_width);
   validate(c.intensity);
 }
 
@@ -215,7 +218,21 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
   const cv::Mat image = to_detector_image(frame.intensity, config_.intensity);
   std::vector<cv::KeyPoint> cv_keypoints;
   cv::Mat cv_descriptors;
-  detector_->feature2d->detectAndCompute(image, cv::noArray(), cv_keypoints, cv_descriptors);
+  const int max_width = config_.detection_max_width;
+  const double scale =
+      max_width > 0 && image.cols > max_width ? static_cast<double>(max_width) / image.cols : 1.0;
+  if (scale < 1.0) {
+    cv::Mat small;
+    cv::resize(image, small, cv::Size(), scale, scale, cv::INTER_AREA);
+    detector_->feature2d->detectAndCompute(small, cv::noArray(), cv_keypoints, cv_descriptors);
+    for (cv::KeyPoint& kp : cv_keypoints) {  // pixel centres: (x + 0.5) / scale − 0.5
+      kp.pt.x = static_cast<float>((kp.pt.x + 0.5) / scale - 0.5);
+      kp.pt.y = static_cast<float>((kp.pt.y + 0.5) / scale - 0.5);
+      kp.size = static_cast<float>(kp.size / scale);
+    }
+  } else {
+    detector_->feature2d->detectAndCompute(image, cv::noArray(), cv_keypoints, cv_descriptors);
+  }
   out.detected = cv_keypoints.size();
   if (cv_keypoints.empty() || cv_descriptors.empty()) {
     return out;

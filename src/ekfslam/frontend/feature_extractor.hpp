@@ -32,6 +32,11 @@ struct FeatureConfig {
   double sift_edge_threshold = 10.0;      ///< OpenCV's default
   int sift_octave_layers = 3;             ///< OpenCV's default
   IntensityMapping intensity;
+  /// Images wider than this are downscaled (INTER_AREA) for the detector, keypoints mapped
+  /// back to full-resolution pixels; 0 = never. SIFT doubles its input, so 320 px loses
+  /// little: at 640×480 (7-Scenes) it cut VRO from ~80 to ~20 ms per frame at the same
+  /// ATE/RPE. SR4000-sized images (176 px) are not touched.
+  int detection_max_width = 320;
   /// Noise of a keypoint's 3-D point (its p_cam_covariance).
   camera::PointNoiseConfig point_noise;
 };
