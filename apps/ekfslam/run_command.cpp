@@ -100,6 +100,9 @@ int run_run(const RunOptions& opt) {
       "(%.1f frames/s)\n",
       summary.method.c_str(), summary.frames, summary.steps, summary.frame_errors,
       summary.vro_failures, summary.ms_per_frame, summary.fps);
+  if (summary.filter_steps > 0) {
+    std::printf("%zu resets, mean map size %.1f features\n", summary.resets, summary.mean_map_size);
+  }
   std::printf("wrote %s/{trajectory.txt, log.jsonl, summary.json}\n", opt.out.c_str());
   return 0;
 }

@@ -1,1 +1,2 @@
-ekfslam_add_test(test_pipeline SOURCES test_run_sequence.cpp DEPS ekfslam::pipeline ekfslam::sim)
+ekfslam_add_test(test_pipeline SOURCES test_run_sequence.cpp test_ekf_slam.cpp
+  DEPS ekfslam::pipeline ekfslam::sim)

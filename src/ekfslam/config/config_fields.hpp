@@ -87,6 +87,38 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("failure_sigma_rotation", c.method.vro.failure_sigma_rotation, 1e-6, 10.0);
   });
 
+  pipeline::EkfSlamConfig& e = c.method.ekf;
+  v.section("ekf", [&] {
+    v.number("pixel_sigma_px", e.update.pixel_sigma_px, 1e-6, 100.0);
+    v.number("initial_sigma_translation_m", e.initial_sigma_translation_m, 1e-9, 10.0);
+    v.number("initial_sigma_rotation", e.initial_sigma_rotation, 1e-9, 1.0);
+    v.number("search_gate_probability", e.icm.gate_probability, 0.5, 0.999999);
+    v.number("max_descriptor_distance_l2", e.icm.max_descriptor_distance_l2, 0.0, 1e6);
+    v.number("max_descriptor_distance_hamming", e.icm.max_descriptor_distance_hamming, 0.0, 256.0);
+    v.number("ransac_inlier_threshold_px", e.ransac.inlier_threshold_px, 1e-3, 100.0);
+    v.number("ransac_confidence", e.ransac.confidence, 0.5, 0.999999);
+    v.integer("ransac_max_hypotheses", e.ransac.max_hypotheses, std::size_t{1}, kMaxCount);
+    v.number("hii_gate_probability", e.ransac.hii_gate_probability, 0.5, 0.999999);
+  });
+
+  filter::ConsistencyConfig& t = e.consistency;
+  v.section("consistency", [&] {
+    v.choice("bounds", t.bounds,
+             ChoiceNames<filter::ConsistencyBounds>{{"paper", filter::ConsistencyBounds::paper},
+                                                    {"exact", filter::ConsistencyBounds::exact}});
+    v.integer("min_tracked_steps", t.min_tracked_steps, 1, 10000);
+    v.number("pass_ratio", t.pass_ratio, 0.0, 1.0);
+    v.number("lower_probability", t.lower_probability, 1e-6, 0.5);
+    v.number("upper_probability", t.upper_probability, 0.5, 0.999999);
+  });
+
+  filter::MapManagementConfig& mm = e.map;
+  v.section("map", [&] {
+    v.number("min_observed_ratio", mm.min_observed_ratio, 0.0, 1.0);
+    v.integer("min_predictions_to_judge", mm.min_predictions_to_judge, 1, 10000);
+    v.integer("target_features", mm.target_features, std::size_t{1}, std::size_t{5000});
+  });
+
   pipeline::PipelineConfig& p = c.method.pipeline;
   v.section("pipeline", [&] {
     v.number("mounting_tilt_deg", p.mounting_tilt_deg, -90.0, 90.0);

@@ -17,6 +17,26 @@ namespace ekfslam::pipeline {
 /// Milliseconds spent per named stage of one step, in the order the stages ran.
 using StageTimes = std::vector<std::pair<std::string, double>>;
 
+/// What an EKF step did (SPEC §4–§6), for the run log and the visualization.
+struct FilterDiagnostics {
+  std::size_t map_size = 0;           ///< features after the step
+  std::size_t predicted_visible = 0;  ///< SPEC §4.B
+  std::size_t icms = 0;               ///< individually compatible matches
+  std::size_t liis = 0;               ///< low-innovation inliers (§4.C)
+  std::size_t hiis = 0;               ///< high-innovation inliers (§4.E)
+  std::size_t hypotheses = 0;         ///< in-filter RANSAC hypotheses
+  std::size_t features_added = 0;
+  std::size_t features_removed = 0;
+  // SPEC §5
+  bool tested = false;  ///< there were stable features
+  std::size_t stable_features = 0;
+  double pass_ratio = 1.0;
+  bool reset = false;
+  std::string reset_reason;        ///< "consistency", "vro_failure", "covariance", "non_finite"
+  std::vector<double> stable_nis;  ///< time-averaged NIS of each stable feature
+  bool covariance_repaired = false;
+};
+
 struct StepResult {
   double timestamp = 0.0;
   core::Pose T_world_cam;
@@ -29,6 +49,8 @@ struct StepResult {
   std::size_t matches = 0;
   std::size_t inliers = 0;
   StageTimes ms_per_stage;
+  /// EKF methods only.
+  std::optional<FilterDiagnostics> filter;
 
   double total_ms() const;
 };

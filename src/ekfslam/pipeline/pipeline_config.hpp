@@ -2,6 +2,7 @@
 // Configuration of the estimators as a whole.
 
 #include "ekfslam/frontend/visual_range_odometry.hpp"
+#include "ekfslam/pipeline/ekf_slam.hpp"
 
 namespace ekfslam::pipeline {
 
@@ -17,6 +18,7 @@ struct PipelineConfig {
 /// Everything an estimator needs to be built.
 struct MethodConfig {
   frontend::VroConfig vro;
+  EkfSlamConfig ekf;
   PipelineConfig pipeline;
 };
 

@@ -7,6 +7,7 @@
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/quaternion.hpp"
+#include "ekfslam/pipeline/ekf_slam.hpp"
 #include "ekfslam/pipeline/vro_estimator.hpp"
 
 namespace ekfslam::pipeline {
@@ -28,13 +29,17 @@ std::string joined(const std::vector<std::string>& names) {
 }  // namespace
 
 std::vector<std::string> method_names() {
-  return {"vro"};
+  return {"vro", "ekf", "ekf-fr"};
 }
 
 std::unique_ptr<Estimator> make_estimator(const std::string& method, const MethodConfig& config,
                                           const core::Pose& T_world_cam0, std::uint64_t seed) {
   if (method == "vro") {
     return std::make_unique<VroEstimator>(config.vro, T_world_cam0, seed);
+  }
+  if (method == "ekf" || method == "ekf-fr") {
+    return std::make_unique<EkfSlamEstimator>(config.vro, config.ekf, T_world_cam0, seed,
+                                              method == "ekf-fr");
   }
   throw ConfigError("unknown method '" + method + "' (known: " + joined(method_names()) + ")");
 }
@@ -117,6 +122,11 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
     process_ms += ms_between(t1, t2);
     ++summary.steps;
     summary.vro_failures += step.vro_failed ? 1 : 0;
+    if (step.filter) {
+      ++summary.filter_steps;
+      summary.resets += step.filter->reset ? 1 : 0;
+      summary.mean_map_size += static_cast<double>(step.filter->map_size);
+    }
     for (const auto& [stage, ms] : step.ms_per_stage) {
       auto it = std::find_if(stage_sums.begin(), stage_sums.end(),
                              [&](const auto& s) { return s.first == stage; });
@@ -133,6 +143,9 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
     summary.ms_per_frame = process_ms / n;
     summary.load_ms_per_frame = load_ms / n;
     summary.fps = summary.ms_per_frame > 0.0 ? 1000.0 / summary.ms_per_frame : 0.0;
+    if (summary.filter_steps > 0) {
+      summary.mean_map_size /= static_cast<double>(summary.filter_steps);
+    }
     for (auto& [stage, sum] : stage_sums) {
       summary.ms_per_stage.emplace_back(stage, sum / n);
     }

@@ -57,6 +57,10 @@ struct RunSummary {
   double load_ms_per_frame = 0.0;  ///< mean time to read a frame from disk
   StageTimes ms_per_stage;         ///< mean per stage
   double fps = 0.0;                ///< 1000 / ms_per_frame
+  // EKF methods only
+  std::size_t filter_steps = 0;  ///< steps with filter diagnostics
+  std::size_t resets = 0;
+  double mean_map_size = 0.0;
 };
 
 /// Runs `estimator` over the frames of `range`, telling `observer` about each.

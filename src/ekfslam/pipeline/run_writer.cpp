@@ -40,6 +40,26 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
   } else {
     j["pose_invalid"] = true;
   }
+  if (step.filter) {
+    const FilterDiagnostics& f = *step.filter;
+    j["map_size"] = f.map_size;
+    j["predicted_visible"] = f.predicted_visible;
+    j["icms"] = f.icms;
+    j["liis"] = f.liis;
+    j["hiis"] = f.hiis;
+    j["ransac_hypotheses"] = f.hypotheses;
+    j["features_added"] = f.features_added;
+    j["features_removed"] = f.features_removed;
+    j["consistency_tested"] = f.tested;
+    j["stable_features"] = f.stable_features;
+    j["pass_ratio"] = f.pass_ratio;
+    j["reset"] = f.reset;
+    if (f.reset) {
+      j["reset_reason"] = f.reset_reason;
+    }
+    j["stable_nis"] = f.stable_nis;
+    j["covariance_repaired"] = f.covariance_repaired;
+  }
   if (step.pose_covariance) {
     const Eigen::Matrix<double, 7, 1> diag = step.pose_covariance->diagonal();
     j["pose_covariance_diagonal"] = std::vector<double>(diag.data(), diag.data() + diag.size());
@@ -58,6 +78,10 @@ nlohmann::json summary_to_json(const RunSummary& s, const nlohmann::json& extra)
   j["load_ms_per_frame"] = s.load_ms_per_frame;
   j["ms_per_stage"] = stage_times_to_json(s.ms_per_stage);
   j["fps"] = s.fps;
+  if (s.filter_steps > 0) {
+    j["resets"] = s.resets;
+    j["mean_map_size"] = s.mean_map_size;
+  }
   for (const auto& [key, value] : extra.items()) {
     j[key] = value;
   }

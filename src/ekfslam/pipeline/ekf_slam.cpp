@@ -1,0 +1,271 @@
+#include "ekfslam/pipeline/ekf_slam.hpp"
+
+#include <chrono>
+
+#include "ekfslam/filter/state_operations.hpp"
+#include "ekfslam/pipeline/step_from_vro.hpp"
+
+namespace ekfslam::pipeline {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+Mat7 diagonal_pose_covariance(double sigma_t, double sigma_q) {
+  Mat7 P = Mat7::Zero();
+  P.diagonal() << sigma_t * sigma_t, sigma_t * sigma_t, sigma_t * sigma_t, sigma_q * sigma_q,
+      sigma_q * sigma_q, sigma_q * sigma_q, sigma_q * sigma_q;
+  return P;
+}
+
+std::vector<std::size_t> all_indices(std::size_t n) {
+  std::vector<std::size_t> indices(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    indices[i] = i;
+  }
+  return indices;
+}
+
+}  // namespace
+
+EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlamConfig& config,
+                                   const core::Pose& T_world_cam0, std::uint64_t seed,
+                                   bool with_reset)
+    : vro_(vro),
+      config_(config),
+      monitor_(config.consistency),
+      rng_(seed),
+      with_reset_(with_reset),
+      T_world_cam0_(T_world_cam0) {
+  filter::validate(config_.map);
+}
+
+StepResult EkfSlamEstimator::process(const io::Frame& frame) {
+  // SPEC §4.A: visual-range odometry u_{k−1}, Q_{k−1}.
+  const frontend::VroResult vro = vro_.process(frame, rng_);
+  StepResult step = step_from_vro(frame, vro);
+  FilterDiagnostics diag;
+  const auto t0 = std::chrono::steady_clock::now();
+
+  if (!started_) {
+    // SPEC §3: the first process starts at the first frame, whose keypoints seed the map.
+    const frontend::FrameFeatures& features = vro_.current_features();
+    start_process(T_world_cam0_,
+                  diagonal_pose_covariance(config_.initial_sigma_translation_m,
+                                           config_.initial_sigma_rotation),
+                  features, all_indices(features.keypoints.size()), frame.camera, diag);
+    started_ = true;
+  } else {
+    const filter::EkfState previous = state_;  // x̂_{k−1|k−1}, where a reset starts
+    filter::IndividualCompatibilityResult icm;
+    if (vro.failed()) {
+      reset_pending_ = with_reset_;  // SPEC §8: ekf-fr starts anew at the next good frame
+    }
+    if (reset_pending_ && vro.ok()) {
+      reset_and_rerun(frame, vro, previous, icm, diag);
+      diag.reset_reason = "vro_failure";
+      reset_pending_ = false;
+    } else {
+      remove_obsolete_features(diag);                                     // SPEC §6
+      const auto inliers = filter_step(frame, vro, icm, diag);            // SPEC §4.B–E
+      if (with_reset_ && vro.ok() && !test_consistency(inliers, diag)) {  // SPEC §4.F, §5
+        reset_and_rerun(frame, vro, previous, icm, diag);
+        diag.reset_reason = "consistency";
+      }
+    }
+    if (!restart_if_unhealthy(frame, vro, previous, diag)) {  // SPEC §8
+      add_new_features(frame, vro, icm, diag);                // SPEC §6
+    }
+  }
+
+  diag.map_size = state_.feature_count();
+  step.ms_per_stage.emplace_back("ekf", ms_since(t0));
+  step.T_world_cam = state_.T_world_cam();
+  step.pose_covariance = state_.P.topLeftCorner<7, 7>();
+  step.filter = std::move(diag);
+  return step;
+}
+
+void EkfSlamEstimator::start_process(const core::Pose& T_world_cam, const Mat7& P_pose,
+                                     const frontend::FrameFeatures& features,
+                                     const std::vector<std::size_t>& candidates,
+                                     const camera::PinholeCamera& camera, FilterDiagnostics& diag) {
+  state_ = filter::make_initial_state(T_world_cam, P_pose, state_.next_feature_id);
+  map_descriptors_ =
+      frontend::Descriptors(features.descriptors.kind(), features.descriptors.dimension());
+  initialize_features(features, candidates, camera, diag);
+}
+
+void EkfSlamEstimator::initialize_features(const frontend::FrameFeatures& features,
+                                           const std::vector<std::size_t>& candidates,
+                                           const camera::PinholeCamera& camera,
+                                           FilterDiagnostics& diag) {
+  const std::size_t wanted = filter::features_wanted(state_.feature_count(), config_.map);
+  if (wanted == 0 || candidates.empty()) {
+    return;
+  }
+  std::vector<Vec2> pixels;
+  pixels.reserve(candidates.size());
+  for (const std::size_t k : candidates) {
+    pixels.push_back(features.keypoints[k].pixel);
+  }
+  const std::vector<std::size_t> chosen =
+      filter::select_new_features(pixels, camera.width(), camera.height(), wanted, rng_);
+  std::vector<filter::NewFeature> new_features;
+  new_features.reserve(chosen.size());
+  for (const std::size_t c : chosen) {
+    const std::size_t k = candidates[c];
+    const frontend::Keypoint& kp = features.keypoints[k];
+    new_features.push_back({kp.p_cam, kp.p_cam_covariance, map_descriptors_.size()});
+    map_descriptors_.push_back(features.descriptors, k);
+  }
+  filter::add_features(state_, new_features);
+  diag.features_added += new_features.size();
+}
+
+void EkfSlamEstimator::remove_obsolete_features(FilterDiagnostics& diag) {
+  const std::vector<std::size_t> obsolete = filter::obsolete_features(state_, config_.map);
+  if (obsolete.empty()) {
+    return;
+  }
+  std::vector<bool> keep(state_.feature_count(), true);
+  for (const std::size_t i : obsolete) {
+    keep[i] = false;
+  }
+  filter::remove_features(state_, obsolete);
+  map_descriptors_.filter(keep);
+  diag.features_removed += obsolete.size();
+}
+
+std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
+                                                       const frontend::VroResult& vro,
+                                                       filter::IndividualCompatibilityResult& icm,
+                                                       FilterDiagnostics& diag) {
+  const camera::PinholeCamera& camera = frame.camera;
+  // SPEC §4.B: prediction and individually compatible matches.
+  filter::predict(state_, vro.T_prev_cur, vro.covariance);
+  icm = filter::find_individually_compatible_matches(
+      state_, map_descriptors_, vro_.current_features(), camera, config_.icm, config_.update);
+  for (const filter::PredictedFeature& visible : icm.predicted_visible) {
+    state_.features[visible.feature].record_predicted_visible();
+  }
+  diag.predicted_visible = icm.predicted_visible.size();
+  diag.icms = icm.matches.size();
+
+  // SPEC §4.C: 3-point RANSAC inside the EKF → low-innovation inliers.
+  const filter::FilterRansacResult ransac = filter::find_low_innovation_inliers(
+      state_, icm.matches, camera, config_.ransac, config_.update, rng_);
+  diag.hypotheses = ransac.hypotheses;
+
+  // SPEC §4.D: partial update 1 with the LIIs.
+  std::vector<filter::Observation> observations;
+  filter::to_observations(icm.matches, ransac.low_innovation_inliers, observations);
+  std::vector<std::size_t> inliers;
+  if (filter::update(state_, observations, camera, config_.update).ok()) {
+    inliers = ransac.low_innovation_inliers;
+  }
+  diag.liis = inliers.size();
+
+  // SPEC §4.E: partial update 2 with the high-innovation inliers.
+  const std::vector<std::size_t> hii = filter::find_high_innovation_inliers(
+      state_, icm.matches, inliers, camera, config_.ransac, config_.update);
+  filter::to_observations(icm.matches, hii, observations);
+  if (!hii.empty() && filter::update(state_, observations, camera, config_.update).ok()) {
+    inliers.insert(inliers.end(), hii.begin(), hii.end());
+    diag.hiis = hii.size();
+  }
+
+  // Their prior NIS feeds the consistency test (SPEC §5).
+  std::vector<std::size_t> inlier_features;
+  inlier_features.reserve(inliers.size());
+  for (const std::size_t i : inliers) {
+    const filter::IndividuallyCompatibleMatch& m = icm.matches[i];
+    state_.features[m.feature].record_inlier(m.prior_nis);
+    inlier_features.push_back(m.feature);
+  }
+  return inlier_features;
+}
+
+bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_features,
+                                        FilterDiagnostics& diag) {
+  const filter::ConsistencyResult result = monitor_.test(state_, inlier_features);
+  diag.tested = result.tested;
+  diag.stable_features = result.stable;
+  diag.pass_ratio = result.pass_ratio;
+  diag.stable_nis.clear();
+  for (const filter::StableFeatureNis& f : result.features) {
+    diag.stable_nis.push_back(f.mean_nis);
+  }
+  return result.consistent;
+}
+
+void EkfSlamEstimator::reset_and_rerun(const io::Frame& frame, const frontend::VroResult& vro,
+                                       const filter::EkfState& previous,
+                                       filter::IndividualCompatibilityResult& icm,
+                                       FilterDiagnostics& diag) {
+  // SPEC §5: a new process from x̂_{k−1|k−1}: the pose is kept, P holds the VRO pose-change
+  // variances between k−1 and k, the map is re-initialized from frame k−1's VRO inliers.
+  Mat7 P_pose = Mat7::Zero();
+  P_pose.diagonal() = vro.covariance.diagonal();
+  std::vector<std::size_t> candidates;
+  candidates.reserve(vro.inlier_matches.size());
+  for (const frontend::Match& m : vro.inlier_matches) {
+    candidates.push_back(m.previous);
+  }
+  const FilterDiagnostics before = diag;
+  diag = FilterDiagnostics{};
+  diag.tested = before.tested;
+  diag.stable_features = before.stable_features;
+  diag.pass_ratio = before.pass_ratio;
+  diag.stable_nis = before.stable_nis;
+  diag.features_removed = before.features_removed + previous.feature_count();
+  start_process(previous.T_world_cam(), P_pose, vro_.previous_features(), candidates, frame.camera,
+                diag);
+  filter_step(frame, vro, icm, diag);  // step k again, in the new process
+  diag.reset = true;
+}
+
+bool EkfSlamEstimator::restart_if_unhealthy(const io::Frame& frame, const frontend::VroResult& vro,
+                                            const filter::EkfState& previous,
+                                            FilterDiagnostics& diag) {
+  const bool finite = state_.x.allFinite() && state_.P.allFinite();
+  const filter::CovarianceHealth health =
+      finite ? filter::check_covariance(state_) : filter::CovarianceHealth{};
+  if (finite && health.ok()) {
+    diag.covariance_repaired = health.symmetrized;
+    return false;
+  }
+  // A covariance that is not positive definite or a NaN anywhere: start a new process at
+  // the dead-reckoned pose rather than let it reach the output (SPEC §8).
+  const core::Pose T = core::compose(previous.T_world_cam(), vro.T_prev_cur);
+  Mat7 P_pose = Mat7::Zero();
+  P_pose.diagonal() = vro.covariance.diagonal();
+  std::vector<std::size_t> candidates;
+  for (const frontend::Match& m : vro.inlier_matches) {
+    candidates.push_back(m.current);
+  }
+  start_process(T, P_pose, vro_.current_features(), candidates, frame.camera, diag);
+  diag.reset = true;
+  diag.reset_reason = finite ? "covariance" : "non_finite";
+  return true;
+}
+
+void EkfSlamEstimator::add_new_features(const io::Frame& frame, const frontend::VroResult& vro,
+                                        const filter::IndividualCompatibilityResult& icm,
+                                        FilterDiagnostics& diag) {
+  std::vector<bool> in_map(vro_.current_features().keypoints.size(), false);
+  for (const filter::IndividuallyCompatibleMatch& m : icm.matches) {
+    in_map[m.keypoint] = true;
+  }
+  std::vector<std::size_t> candidates;
+  for (const frontend::Match& m : vro.inlier_matches) {
+    if (!in_map[m.current]) {
+      candidates.push_back(m.current);
+    }
+  }
+  initialize_features(vro_.current_features(), candidates, frame.camera, diag);
+}
+
+}  // namespace ekfslam::pipeline

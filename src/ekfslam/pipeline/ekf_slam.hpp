@@ -1,0 +1,86 @@
+#pragma once
+// `ekf` and `ekf-fr`: EKF-SLAM fed by visual-range odometry (SPEC §3–§6). One step is the
+// six stages of the paper's Fig. 2 (SPEC §4 A–F); `ekf-fr` adds the consistency test and
+// the filter reset (SPEC §5), `ekf` never resets.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ekfslam/core/random.hpp"
+#include "ekfslam/filter/consistency_monitor.hpp"
+#include "ekfslam/filter/covariance_health.hpp"
+#include "ekfslam/filter/ekf_state.hpp"
+#include "ekfslam/filter/ekf_update.hpp"
+#include "ekfslam/filter/filter_ransac.hpp"
+#include "ekfslam/filter/individual_compatibility.hpp"
+#include "ekfslam/filter/map_management.hpp"
+#include "ekfslam/frontend/visual_range_odometry.hpp"
+#include "ekfslam/pipeline/estimator.hpp"
+
+namespace ekfslam::pipeline {
+
+struct EkfSlamConfig {
+  filter::UpdateConfig update;
+  filter::IndividualCompatibilityConfig icm;
+  filter::FilterRansacConfig ransac;
+  filter::ConsistencyConfig consistency;
+  filter::MapManagementConfig map;
+  /// σ of the first pose (the reference frame: known up to these floors).
+  double initial_sigma_translation_m = 1e-3;
+  double initial_sigma_rotation = 1e-4;
+};
+
+class EkfSlamEstimator : public Estimator {
+ public:
+  /// `with_reset` selects ekf-fr (consistency test and reset) over ekf.
+  EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlamConfig& config,
+                   const core::Pose& T_world_cam0, std::uint64_t seed, bool with_reset);
+
+  std::string name() const override { return with_reset_ ? "ekf-fr" : "ekf"; }
+  StepResult process(const io::Frame& frame) override;
+
+ private:
+  // SPEC §3, §5: a new filter process at T_world_cam with pose covariance P_pose, its map
+  // initialized from `features` (the keypoints listed in `candidates`).
+  void start_process(const core::Pose& T_world_cam, const Mat7& P_pose,
+                     const frontend::FrameFeatures& features,
+                     const std::vector<std::size_t>& candidates,
+                     const camera::PinholeCamera& camera, FilterDiagnostics& diag);
+  // SPEC §6: up to the target map size from `candidates`, by the centre-weighted roulette.
+  void initialize_features(const frontend::FrameFeatures& features,
+                           const std::vector<std::size_t>& candidates,
+                           const camera::PinholeCamera& camera, FilterDiagnostics& diag);
+  // SPEC §6: obsolete features out.
+  void remove_obsolete_features(FilterDiagnostics& diag);
+  // SPEC §4.B–E on the current state; returns the features that were inliers.
+  std::vector<std::size_t> filter_step(const io::Frame& frame, const frontend::VroResult& vro,
+                                       filter::IndividualCompatibilityResult& icm,
+                                       FilterDiagnostics& diag);
+  // SPEC §5: the consistency test of the step's inliers; false = reset.
+  bool test_consistency(const std::vector<std::size_t>& inlier_features, FilterDiagnostics& diag);
+  // SPEC §5 reset: a new process from step k−1, then step k again.
+  void reset_and_rerun(const io::Frame& frame, const frontend::VroResult& vro,
+                       const filter::EkfState& previous, filter::IndividualCompatibilityResult& icm,
+                       FilterDiagnostics& diag);
+  // SPEC §8: a covariance that is not positive definite or a NaN forces a new process at
+  // the dead-reckoned pose, its map from frame k; returns whether it did.
+  bool restart_if_unhealthy(const io::Frame& frame, const frontend::VroResult& vro,
+                            const filter::EkfState& previous, FilterDiagnostics& diag);
+  // SPEC §6: new features from the VRO inliers of frame k not already in the map.
+  void add_new_features(const io::Frame& frame, const frontend::VroResult& vro,
+                        const filter::IndividualCompatibilityResult& icm, FilterDiagnostics& diag);
+
+  frontend::VisualRangeOdometry vro_;
+  EkfSlamConfig config_;
+  filter::ConsistencyMonitor monitor_;
+  core::RandomSource rng_;
+  bool with_reset_;
+  core::Pose T_world_cam0_;
+  bool started_ = false;
+  bool reset_pending_ = false;  ///< a VRO failure: ekf-fr starts anew at the next good frame
+  filter::EkfState state_;
+  frontend::Descriptors map_descriptors_;  ///< row i describes state_.features[i]
+};
+
+}  // namespace ekfslam::pipeline

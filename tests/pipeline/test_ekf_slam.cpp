@@ -1,0 +1,120 @@
+#include "ekfslam/pipeline/ekf_slam.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ekfslam/pipeline/run_sequence.hpp"
+#include "support/test_data.hpp"
+#include "support/wall_dataset.hpp"
+
+namespace ekfslam::pipeline {
+namespace {
+
+// Collects every step of a run.
+class Steps : public RunObserver {
+ public:
+  void on_step(std::size_t, const StepResult& step) override { steps.push_back(step); }
+  void on_frame_error(std::size_t, double, const std::string&) override { ++errors; }
+  std::vector<StepResult> steps;
+  std::size_t errors = 0;
+};
+
+class EkfOnWall : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::ScratchDir("ekf_wall");
+    test::write_wall_dataset(dir_->path() / "wall", 20);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static Steps run(const std::string& method, const MethodConfig& config = {},
+                   std::uint64_t seed = 0, const std::string& name = "wall") {
+    const auto dataset = io::open_dataset(dir_->path() / name);
+    const auto estimator = make_estimator(method, config, initial_pose(*dataset, 0, {}), seed);
+    Steps steps;
+    run_sequence(*dataset, *estimator, {}, steps);
+    return steps;
+  }
+
+  static double final_error(const Steps& s) {
+    const auto truth = io::read_tum_trajectory(dir_->path() / "wall" / "groundtruth.txt");
+    return (s.steps.back().T_world_cam.t - truth.back().T_world_cam.t).norm();
+  }
+
+  static test::ScratchDir* dir_;
+};
+test::ScratchDir* EkfOnWall::dir_ = nullptr;
+
+TEST_F(EkfOnWall, BothMethodsTrackTheWallAndReportTheirStages) {
+  for (const char* method : {"ekf", "ekf-fr"}) {
+    const Steps s = run(method);
+    ASSERT_EQ(s.steps.size(), 20u) << method;
+    // 19 steps of ~2 cm at 2 cm range noise (vro ends ~2 cm off over this stretch).
+    EXPECT_LT(final_error(s), 0.04) << method;
+    const StepResult& step = s.steps[10];
+    ASSERT_TRUE(step.filter.has_value());
+    EXPECT_GT(step.filter->predicted_visible, 20u) << method;
+    EXPECT_GT(step.filter->icms, 10u) << method;
+    EXPECT_GT(step.filter->liis, 10u) << method;
+    EXPECT_LE(step.filter->map_size, 50u);
+    ASSERT_TRUE(step.pose_covariance.has_value());
+    EXPECT_GT((*step.pose_covariance)(0, 0), 0.0);
+    for (const StepResult& each : s.steps) {
+      EXPECT_TRUE(each.T_world_cam.t.allFinite() && each.T_world_cam.q.allFinite());
+    }
+  }
+}
+
+TEST_F(EkfOnWall, AnOverestimatedCovarianceMakesEkfFrResetAndEkfNot) {
+  // A pixel σ ten times the real one: every stable feature's NIS falls below the paper's
+  // lower bound (a left failure), so ekf-fr resets; ekf ignores it.
+  MethodConfig pessimistic;
+  pessimistic.ekf.update.pixel_sigma_px = 10.0;
+  std::size_t resets_fr = 0, resets_ekf = 0;
+  for (const StepResult& step : run("ekf-fr", pessimistic).steps) {
+    resets_fr += step.filter->reset ? 1 : 0;
+    if (step.filter->reset) {
+      EXPECT_EQ(step.filter->reset_reason, "consistency");
+      EXPECT_TRUE(step.filter->tested);
+      EXPECT_LE(step.filter->pass_ratio, 0.7);
+    }
+  }
+  for (const StepResult& step : run("ekf", pessimistic).steps) {
+    resets_ekf += step.filter->reset ? 1 : 0;
+  }
+  EXPECT_GT(resets_fr, 0u);
+  EXPECT_EQ(resets_ekf, 0u);
+}
+
+TEST_F(EkfOnWall, SameSeedSameTrajectory) {
+  const Steps a = run("ekf-fr", {}, 4);
+  const Steps b = run("ekf-fr", {}, 4);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    EXPECT_EQ(a.steps[i].T_world_cam.t, b.steps[i].T_world_cam.t) << i;
+  }
+}
+
+TEST_F(EkfOnWall, ABlankFrameIsAVroFailureAndEkfFrStartsAnewAfterIt) {
+  const auto blank_dir = dir_->path() / "wall_blank";
+  std::filesystem::copy(dir_->path() / "wall", blank_dir, std::filesystem::copy_options::recursive);
+  const auto png = blank_dir / "intensity" / "000008.png";
+  ASSERT_TRUE(std::filesystem::exists(png));
+  cv::Mat image = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+  image.setTo(cv::Scalar(0));
+  cv::imwrite(png.string(), image);
+
+  const Steps s = run("ekf-fr", {}, 0, "wall_blank");
+  ASSERT_EQ(s.steps.size(), 20u);
+  EXPECT_TRUE(s.steps[8].vro_failed);
+  ASSERT_TRUE(s.steps[9].filter.has_value());
+  EXPECT_TRUE(s.steps[9].filter->reset);
+  EXPECT_EQ(s.steps[9].filter->reset_reason, "vro_failure");
+  // The step after the blank frame spans it, so the track goes on.
+  EXPECT_LT(final_error(s), 0.05);
+}
+
+}  // namespace
+}  // namespace ekfslam::pipeline
