@@ -23,8 +23,7 @@ test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
 demo: build
-	@echo "== ekfslam info on the sample dataset the build generated =="
-	@$(BUILD_DIR)/apps/ekfslam info $(BUILD_DIR)/demo/sample
+	@scripts/demo.sh $(BUILD_DIR)
 
 bench: build
 	@$(BUILD_DIR)/bench/bench_core

@@ -16,7 +16,7 @@ set(EKFSLAM_SAMPLE_DATASET ${CMAKE_BINARY_DIR}/demo/sample)
 add_custom_command(
   OUTPUT ${EKFSLAM_SAMPLE_DATASET}/frames.txt
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${EKFSLAM_SAMPLE_DATASET}
-  COMMAND ekfslam-sample-dataset ${EKFSLAM_SAMPLE_DATASET} --frames 20 --seed 0
+  COMMAND ekfslam-sample-dataset ${EKFSLAM_SAMPLE_DATASET} --frames 60 --seed 0
   DEPENDS ekfslam-sample-dataset
   COMMENT "Generating the sample dataset in ${EKFSLAM_SAMPLE_DATASET}")
 add_custom_target(sample_dataset ALL DEPENDS ${EKFSLAM_SAMPLE_DATASET}/frames.txt)

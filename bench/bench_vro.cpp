@@ -9,6 +9,7 @@
 // Run with `make bench` (Release build).
 
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <opencv2/core/utility.hpp>
 
@@ -119,4 +120,13 @@ BENCHMARK_CAPTURE(BM_VroStep, 7scenes640_orb, "7scenes", frontend::FeatureType::
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // As the ekfslam app does (apps/ekfslam/main.cpp): keep SIFT's large buffers in the process
+  // instead of returning them to the OS after every frame.
+  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
