@@ -202,8 +202,33 @@ TEST(FeatureExtractor, RadialRangeIsTheDistanceAlongTheRay) {
   }
 }
 
+// Detection everywhere, so that every keypoint meets the drop rules after detection.
+FeatureConfig unmasked() {
+  FeatureConfig config;
+  config.mask_unusable_pixels = false;
+  return config;
+}
+
+TEST(FeatureExtractor, TheMaskKeepsTheDetectorOffUnusablePixels) {
+  const cv::Mat image = blob_texture(kSeed);
+  io::Frame frame = plane_frame(image);
+  frame.range.colRange(0, 80).setTo(cv::Scalar(0.0));
+  frame.confidence = cv::Mat(image.size(), CV_32FC1, cv::Scalar(6.0));
+  frame.confidence.rowRange(0, 60).setTo(cv::Scalar(2.9));
+  const FrameFeatures unmasked_result = FeatureExtractor(unmasked()).extract(frame);
+  const FrameFeatures masked = FeatureExtractor(FeatureConfig{}).extract(frame);
+  // Fewer keypoints are described, and none of those kept lies on an unusable pixel.
+  EXPECT_LT(masked.detected, unmasked_result.detected);
+  EXPECT_EQ(count_if_pixel(masked, [](int u, int v) { return u < 80 || v < 60; }), 0u);
+  // What the mask leaves is what the drop rules would have kept (up to keypoints whose
+  // neighbourhood the mask cut).
+  EXPECT_GT(static_cast<double>(masked.keypoints.size()),
+            0.8 * static_cast<double>(unmasked_result.keypoints.size()));
+  EXPECT_EQ(masked.dropped_low_confidence, 0u);
+}
+
 TEST(FeatureExtractor, DropsKeypointsWithInvalidRangeAndCountsThem) {
-  const FeatureExtractor extractor(FeatureConfig{});
+  const FeatureExtractor extractor(unmasked());  // the drop logic after detection
   const cv::Mat image = blob_texture(kSeed);
   const FrameFeatures all = extractor.extract(plane_frame(image));
 
@@ -224,7 +249,8 @@ TEST(FeatureExtractor, DropsKeypointsWithInvalidRangeAndCountsThem) {
 }
 
 TEST(FeatureExtractor, DropsKeypointsBelowTheConfidenceRatio) {
-  const FeatureExtractor extractor(FeatureConfig{});  // ratio 0.5 (SPEC §2.2)
+  const FeatureExtractor extractor(
+      unmasked());  // the drop logic after detection  // ratio 0.5 (SPEC §2.2)
   const cv::Mat image = blob_texture(kSeed);
   const FrameFeatures all = extractor.extract(plane_frame(image));
 
@@ -246,14 +272,14 @@ TEST(FeatureExtractor, DropsKeypointsBelowTheConfidenceRatio) {
   EXPECT_EQ(count_if_pixel(f, low), 0u);
   EXPECT_GT(count_if_pixel(f, [](int, int v) { return v >= 60 && v < 120; }), 0u);
 
-  FeatureConfig keep_all;
+  FeatureConfig keep_all = unmasked();
   keep_all.min_confidence_ratio = 0.0;
   const FrameFeatures g = FeatureExtractor(keep_all).extract(frame);
   EXPECT_EQ(g.dropped_low_confidence, 0u);
 }
 
 TEST(FeatureExtractor, SensorPointsAreUsedWhenPresent) {
-  const FeatureExtractor extractor(FeatureConfig{});
+  const FeatureExtractor extractor(unmasked());  // the drop logic after detection
   io::Frame frame = plane_frame(blob_texture(kSeed));
   frame.points.create(frame.intensity.size(), CV_32FC3);
   for (int v = 0; v < frame.points.rows; ++v) {

@@ -163,6 +163,26 @@ bool valid_sensor_point(const cv::Vec3f& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && p[2] > 0.0f;
 }
 
+/// 255 where a keypoint would be kept (valid range, valid sensor point, confidence at or
+/// above the threshold), 0 elsewhere.
+cv::Mat usable_pixel_mask(const io::Frame& frame, bool has_confidence, float confidence_threshold) {
+  cv::Mat mask(frame.range.size(), CV_8UC1);
+  const bool has_points = !frame.points.empty();
+  for (int r = 0; r < mask.rows; ++r) {
+    const auto* range = frame.range.ptr<float>(r);
+    const auto* confidence = has_confidence ? frame.confidence.ptr<float>(r) : nullptr;
+    const auto* points = has_points ? frame.points.ptr<cv::Vec3f>(r) : nullptr;
+    auto* out = mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < mask.cols; ++c) {
+      const bool usable = std::isfinite(range[c]) && range[c] > 0.0f &&
+                          (!points || valid_sensor_point(points[c])) &&
+                          (!confidence || confidence[c] >= confidence_threshold);
+      out[c] = usable ? 255 : 0;
+    }
+  }
+  return mask;
+}
+
 }  // namespace
 
 cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapping) {
@@ -216,22 +236,34 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
   out.descriptors = Descriptors(detector_->kind, detector_->dimension);
 
   const cv::Mat image = to_detector_image(frame.intensity, config_.intensity);
+  const bool has_confidence = !frame.confidence.empty();
+  const float confidence_threshold =
+      has_confidence
+          ? static_cast<float>(config_.min_confidence_ratio) * max_confidence(frame.confidence)
+          : 0.0f;
+  cv::Mat mask;
+  if (config_.mask_unusable_pixels) {
+    mask = usable_pixel_mask(frame, has_confidence, confidence_threshold);
+  }
   std::vector<cv::KeyPoint> cv_keypoints;
   cv::Mat cv_descriptors;
   const int max_width = config_.detection_max_width;
   const double scale =
       max_width > 0 && image.cols > max_width ? static_cast<double>(max_width) / image.cols : 1.0;
   if (scale < 1.0) {
-    cv::Mat small;
+    cv::Mat small, small_mask;
     cv::resize(image, small, cv::Size(), scale, scale, cv::INTER_AREA);
-    detector_->feature2d->detectAndCompute(small, cv::noArray(), cv_keypoints, cv_descriptors);
+    if (!mask.empty()) {
+      cv::resize(mask, small_mask, small.size(), 0.0, 0.0, cv::INTER_NEAREST);
+    }
+    detector_->feature2d->detectAndCompute(small, small_mask, cv_keypoints, cv_descriptors);
     for (cv::KeyPoint& kp : cv_keypoints) {  // pixel centres: (x + 0.5) / scale − 0.5
       kp.pt.x = static_cast<float>((kp.pt.x + 0.5) / scale - 0.5);
       kp.pt.y = static_cast<float>((kp.pt.y + 0.5) / scale - 0.5);
       kp.size = static_cast<float>(kp.size / scale);
     }
   } else {
-    detector_->feature2d->detectAndCompute(image, cv::noArray(), cv_keypoints, cv_descriptors);
+    detector_->feature2d->detectAndCompute(image, mask, cv_keypoints, cv_descriptors);
   }
   out.detected = cv_keypoints.size();
   if (cv_keypoints.empty() || cv_descriptors.empty()) {
@@ -247,12 +279,7 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
                            " for " + std::to_string(cv_keypoints.size()) + " keypoints");
   }
 
-  const bool has_confidence = !frame.confidence.empty();
   const bool has_points = !frame.points.empty();
-  const float confidence_threshold =
-      has_confidence
-          ? static_cast<float>(config_.min_confidence_ratio) * max_confidence(frame.confidence)
-          : 0.0f;
 
   out.keypoints.reserve(cv_keypoints.size());
   out.descriptors.reserve(cv_keypoints.size());

@@ -37,6 +37,11 @@ struct FeatureConfig {
   /// little: at 640×480 (7-Scenes) it cut VRO from ~80 to ~20 ms per frame at the same
   /// ATE/RPE. SR4000-sized images (176 px) are not touched.
   int detection_max_width = 320;
+  /// Detect only where the range is valid and the confidence passes min_confidence_ratio:
+  /// keypoints that would be dropped are then never described (the drop counters count
+  /// only what the mask could not exclude: sensor points that are invalid, back-projection
+  /// failures, keypoints whose rounded pixel lies on a masked border).
+  bool mask_unusable_pixels = true;
   /// Noise of a keypoint's 3-D point (its p_cam_covariance).
   camera::PointNoiseConfig point_noise;
 };
