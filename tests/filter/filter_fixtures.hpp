@@ -1,7 +1,9 @@
 #pragma once
 // Shared scenes for the filter tests: an SR4000-like camera, random poses, random
-// positive-definite covariances and random states whose features lie in view.
+// positive-definite covariances and random states whose features lie in view; the 6-dof
+// minimal pose error and NEES of the Monte-Carlo consistency tests.
 
+#include <Eigen/Cholesky>
 #include <cstddef>
 
 #include "ekfslam/camera/pinhole_camera.hpp"
@@ -80,6 +82,59 @@ inline MatX identity_except_quat(Eigen::Index n, const Mat4& J_q) {
   MatX J = MatX::Identity(n, n);
   J.block<4, 4>(kQuatOffset, kQuatOffset) = J_q;
   return J;
+}
+
+/// ∂q/∂δθ at δθ = 0 for q = q̂ ⊗ exp(δθ): ½ L(q̂) [0; I].
+inline Eigen::Matrix<double, 4, 3> quat_perturbation_jacobian(const Quat& q_hat) {
+  Mat4 L;
+  core::quat_multiply(q_hat, core::quat_identity(), nullptr, &L);
+  return 0.5 * L.rightCols<3>();
+}
+
+/// A 7×7 covariance over [r; q] for isotropic position and rotation-vector noise at q̂:
+/// J diag(σ_r² I, σ_θ² I) Jᵀ with J = diag(I, quat_perturbation_jacobian(q̂)) (rank 6).
+inline Mat7 pose_covariance(const Quat& q_hat, double sigma_position, double sigma_angle) {
+  const Eigen::Matrix<double, 4, 3> B = quat_perturbation_jacobian(q_hat);
+  Mat7 P = Mat7::Zero();
+  P.topLeftCorner<3, 3>() = sigma_position * sigma_position * Mat3::Identity();
+  P.bottomRightCorner<4, 4>() = sigma_angle * sigma_angle * B * B.transpose();
+  return P;
+}
+
+/// The pose T ⊕ (δr, δθ): t + δr, q ⊗ exp(δθ) — the perturbation pose_covariance() describes.
+inline core::Pose perturb_pose(const core::Pose& T, const Vec3& delta_position,
+                               const Vec3& delta_angle) {
+  return core::Pose{T.t + delta_position,
+                    core::quat_multiply(T.q, core::quat_from_rotation_vector(delta_angle))};
+}
+
+/// The pose error in minimal coordinates, e = [r − r̂; δθ] with q = q̂ ⊗ exp(δθ).
+inline Eigen::Matrix<double, 6, 1> minimal_pose_error(const core::Pose& estimate,
+                                                      const core::Pose& truth) {
+  Eigen::Matrix<double, 6, 1> e;
+  e << truth.t - estimate.t,
+      core::rotation_vector(core::quat_multiply(core::quat_conjugate(estimate.q), truth.q));
+  return e;
+}
+
+/// The covariance of minimal_pose_error() from P's pose block: T P_ss Tᵀ with
+/// T = diag(I, 2 [L(q̂*)]_{1:3}), the Jacobian of δθ ≈ 2 vec(q̂* ⊗ q) at q = q̂.
+inline Mat6 minimal_pose_covariance(const Quat& q_hat, const Mat7& P_ss) {
+  Mat4 L_conj;
+  core::quat_multiply(core::quat_conjugate(q_hat), core::quat_identity(), nullptr, &L_conj);
+  Eigen::Matrix<double, 6, 7> T = Eigen::Matrix<double, 6, 7>::Zero();
+  T.topLeftCorner<3, 3>().setIdentity();
+  T.bottomRightCorner<3, 4>() = 2.0 * L_conj.bottomRows<3>();
+  return T * P_ss * T.transpose();
+}
+
+/// NEES of the estimated pose against the truth, in the 6 minimal coordinates.
+inline double pose_nees(const EkfState& state, const core::Pose& truth) {
+  const core::Pose estimate = state.T_world_cam();
+  const Eigen::Matrix<double, 6, 1> e = minimal_pose_error(estimate, truth);
+  const Mat6 Sigma =
+      minimal_pose_covariance(estimate.q, state.P.topLeftCorner<kPoseSize, kPoseSize>());
+  return e.dot(Sigma.llt().solve(e));
 }
 
 }  // namespace ekfslam::filter::test

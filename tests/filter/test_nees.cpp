@@ -4,7 +4,8 @@
 // over the runs must lie inside its two-sided 95 % χ² bounds.
 //
 // The pose error is taken in minimal coordinates, e = [r − r̂; δθ] with
-// q = q̂ ⊗ exp(δθ), and its covariance T P_ss Tᵀ, T = diag(I, 2 [L(q̂*)]_{1:3}) (6 dof).
+// q = q̂ ⊗ exp(δθ), and its covariance T P_ss Tᵀ, T = diag(I, 2 [L(q̂*)]_{1:3}) (6 dof;
+// test::pose_nees in filter_fixtures.hpp).
 
 #include <gtest/gtest.h>
 
@@ -35,36 +36,8 @@ constexpr double kSigmaDeltaPosition = 0.005;
 constexpr double kSigmaDeltaAngle = 0.005;
 constexpr double kSigmaPixel = 1.0;
 
-/// ∂q/∂δθ at δθ = 0 for q = q̂ ⊗ exp(δθ): ½ L(q̂) [0; I].
-Eigen::Matrix<double, 4, 3> quat_perturbation_jacobian(const Quat& q_hat) {
-  Mat4 L;
-  core::quat_multiply(q_hat, core::quat_identity(), nullptr, &L);
-  return 0.5 * L.rightCols<3>();
-}
-
-/// A 7×7 covariance over [r; q] for isotropic position and rotation-vector noise at q̂.
-Mat7 pose_covariance(const Quat& q_hat, double sigma_position, double sigma_angle) {
-  const Eigen::Matrix<double, 4, 3> B = quat_perturbation_jacobian(q_hat);
-  Mat7 P = Mat7::Zero();
-  P.topLeftCorner<3, 3>() = sigma_position * sigma_position * Mat3::Identity();
-  P.bottomRightCorner<4, 4>() = sigma_angle * sigma_angle * B * B.transpose();
-  return P;
-}
-
-/// NEES of the estimated pose against the truth, in the 6 minimal coordinates.
-double pose_nees(const EkfState& state, const core::Pose& truth) {
-  const core::Pose estimate = state.T_world_cam();
-  Eigen::Matrix<double, 6, 1> e;
-  e << truth.t - estimate.t,
-      core::rotation_vector(core::quat_multiply(core::quat_conjugate(estimate.q), truth.q));
-  Mat4 L_conj;
-  core::quat_multiply(core::quat_conjugate(estimate.q), core::quat_identity(), nullptr, &L_conj);
-  Eigen::Matrix<double, 6, 7> T = Eigen::Matrix<double, 6, 7>::Zero();
-  T.topLeftCorner<3, 3>().setIdentity();
-  T.bottomRightCorner<3, 4>() = 2.0 * L_conj.bottomRows<3>();
-  const Mat6 Sigma = T * state.P.topLeftCorner<7, 7>() * T.transpose();
-  return e.dot(Sigma.llt().solve(e));
-}
+using test::pose_covariance;
+using test::pose_nees;
 
 struct AverageNees {
   double predicted = 0.0;  ///< after predict
