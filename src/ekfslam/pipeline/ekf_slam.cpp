@@ -81,7 +81,15 @@ StepResult EkfSlamEstimator::process(const io::Frame& frame) {
   }
 
   diag.map_size = state_.feature_count();
-  step.ms_per_stage.emplace_back("ekf", ms_since(t0));
+  const double total_ms = ms_since(t0);
+  // Whatever the named stages did not measure is map management and new processes.
+  diag.map_ms =
+      total_ms - diag.predict_match_ms - diag.ransac_ms - diag.update_ms - diag.consistency_ms;
+  step.ms_per_stage.emplace_back("ekf_predict_match", diag.predict_match_ms);
+  step.ms_per_stage.emplace_back("ekf_ransac", diag.ransac_ms);
+  step.ms_per_stage.emplace_back("ekf_update", diag.update_ms);
+  step.ms_per_stage.emplace_back("ekf_consistency", diag.consistency_ms);
+  step.ms_per_stage.emplace_back("ekf_map", diag.map_ms);
   step.T_world_cam = state_.T_world_cam();
   step.pose_covariance = state_.P.topLeftCorner<7, 7>();
   step.filter = std::move(diag);
@@ -144,6 +152,7 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
                                                        filter::IndividualCompatibilityResult& icm,
                                                        FilterDiagnostics& diag) {
   const camera::PinholeCamera& camera = frame.camera;
+  auto t = std::chrono::steady_clock::now();
   // SPEC §4.B: prediction and individually compatible matches.
   filter::predict(state_, vro.T_prev_cur, vro.covariance);
   icm = filter::find_individually_compatible_matches(
@@ -153,11 +162,15 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
   }
   diag.predicted_visible = icm.predicted_visible.size();
   diag.icms = icm.matches.size();
+  diag.predict_match_ms += ms_since(t);
+  t = std::chrono::steady_clock::now();
 
   // SPEC §4.C: 3-point RANSAC inside the EKF → low-innovation inliers.
   const filter::FilterRansacResult ransac = filter::find_low_innovation_inliers(
       state_, icm.matches, camera, config_.ransac, config_.update, rng_);
   diag.hypotheses = ransac.hypotheses;
+  diag.ransac_ms += ms_since(t);
+  t = std::chrono::steady_clock::now();
 
   // SPEC §4.D: partial update 1 with the LIIs.
   std::vector<filter::Observation> observations;
@@ -185,12 +198,15 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
     state_.features[m.feature].record_inlier(m.prior_nis);
     inlier_features.push_back(m.feature);
   }
+  diag.update_ms += ms_since(t);
   return inlier_features;
 }
 
 bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_features,
                                         FilterDiagnostics& diag) {
+  const auto t = std::chrono::steady_clock::now();
   const filter::ConsistencyResult result = monitor_.test(state_, inlier_features);
+  diag.consistency_ms += ms_since(t);
   diag.tested = result.tested;
   diag.stable_features = result.stable;
   diag.pass_ratio = result.pass_ratio;
@@ -221,6 +237,10 @@ void EkfSlamEstimator::reset_and_rerun(const io::Frame& frame, const frontend::V
   diag.pass_ratio = before.pass_ratio;
   diag.stable_nis = before.stable_nis;
   diag.features_removed = before.features_removed + previous.feature_count();
+  diag.predict_match_ms = before.predict_match_ms;  // the first pass's time counts too
+  diag.ransac_ms = before.ransac_ms;
+  diag.update_ms = before.update_ms;
+  diag.consistency_ms = before.consistency_ms;
   start_process(previous.T_world_cam(), P_pose, vro_.previous_features(), candidates, frame.camera,
                 diag);
   filter_step(frame, vro, icm, diag);  // step k again, in the new process

@@ -35,6 +35,12 @@ struct FilterDiagnostics {
   std::string reset_reason;        ///< "consistency", "vro_failure", "covariance", "non_finite"
   std::vector<double> stable_nis;  ///< time-averaged NIS of each stable feature
   bool covariance_repaired = false;
+  // Milliseconds per filter stage (summed over a reset's rerun).
+  double predict_match_ms = 0.0;  ///< §4.B: prediction and ICM search
+  double ransac_ms = 0.0;         ///< §4.C
+  double update_ms = 0.0;         ///< §4.D–E
+  double map_ms = 0.0;            ///< §6 and new processes
+  double consistency_ms = 0.0;    ///< §5
 };
 
 struct StepResult {
