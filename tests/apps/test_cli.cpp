@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "ekfslam/io/tof_folder_writer.hpp"
@@ -119,6 +120,20 @@ TEST(Cli, RunThenEvalOnASimulatedSequence) {
   test::ScratchDir dir("cli_run");
   const auto data = dir.path() / "wall";
   test::write_wall_dataset(data, 6);
+  for (const char* method : {"ekf", "ekf-fr"}) {
+    const auto method_out = dir.path() / method;
+    const Result r =
+        run("run " + data.string() + " --method " + method + " --out " + method_out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "resets")) << r.output;
+    std::ifstream summary(method_out / "summary.json");
+    const std::string text((std::istreambuf_iterator<char>(summary)),
+                           std::istreambuf_iterator<char>());
+    EXPECT_TRUE(contains(text, "\"resets\"")) << text;
+    EXPECT_TRUE(contains(text, "\"mean_map_size\"")) << text;
+    EXPECT_TRUE(std::filesystem::exists(method_out / "log.jsonl"));
+    EXPECT_TRUE(std::filesystem::exists(method_out / "trajectory.txt"));
+  }
   const auto out = dir.path() / "out";
   const Result run_result =
       run("run " + data.string() + " --method vro --seed 1 --out " + out.string());
