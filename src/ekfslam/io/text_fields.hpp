@@ -3,7 +3,9 @@
 // into whitespace-separated fields, locale-independent number parsing and shortest
 // round-trip number formatting.
 
+#include <cstddef>
 #include <filesystem>
+#include <istream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,5 +27,21 @@ std::string format_double(double value);
 
 /// "file:line", for error messages.
 std::string file_line(const std::filesystem::path& file, std::size_t line_number);
+
+/// Calls `on_line(fields, line_number)` for every line of `in` that is neither blank nor a
+/// '#' comment (line numbers count from 1, comments included).
+template <typename OnLine>
+void for_each_data_line(std::istream& in, OnLine on_line) {
+  std::string line;
+  std::size_t line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string_view text = trim(line);
+    if (text.empty() || text.front() == '#') {
+      continue;
+    }
+    on_line(split_fields(text), line_number);
+  }
+}
 
 }  // namespace ekfslam::io

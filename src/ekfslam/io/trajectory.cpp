@@ -24,15 +24,7 @@ namespace {
 Trajectory parse_tum_trajectory(std::istream& in, const std::string& source_name) {
   static constexpr const char* kNames[8] = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
   Trajectory trajectory;
-  std::string line;
-  std::size_t line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string_view text = trim(line);
-    if (text.empty() || text.front() == '#') {
-      continue;
-    }
-    const auto fields = split_fields(text);
+  for_each_data_line(in, [&](const std::vector<std::string_view>& fields, std::size_t line_number) {
     if (fields.size() != 8) {
       fail_line(source_name, line_number,
                 "expected 8 fields, found " + std::to_string(fields.size()));
@@ -59,7 +51,7 @@ Trajectory parse_tum_trajectory(std::istream& in, const std::string& source_name
     // write_tum_trajectory() followed by reading is lossless.
     pose.T_world_cam.q = std::abs(norm - 1.0) > 1e-12 ? Quat(q / norm) : q;
     trajectory.push_back(pose);
-  }
+  });
   if (in.bad()) {
     throw InputError(source_name + ": read error");
   }

@@ -14,7 +14,7 @@ namespace ekfslam::io {
 
 namespace {
 
-/// Calls `on_line(fields, line_number)` for every non-comment, non-blank line.
+/// for_each_data_line() over a list file; throws InputError when it cannot be opened.
 template <typename OnLine>
 void for_each_data_line(const std::filesystem::path& file, OnLine on_line) {
   std::ifstream in(file);
@@ -22,16 +22,7 @@ void for_each_data_line(const std::filesystem::path& file, OnLine on_line) {
     throw InputError("cannot open list file '" + file.string() +
                      "': check that it exists and is readable");
   }
-  std::string line;
-  std::size_t line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string_view text = trim(line);
-    if (text.empty() || text.front() == '#') {
-      continue;
-    }
-    on_line(split_fields(text), line_number);
-  }
+  io::for_each_data_line(in, on_line);
 }
 
 double parse_timestamp(std::string_view field, const std::filesystem::path& file,
