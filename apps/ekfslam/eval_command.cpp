@@ -126,7 +126,7 @@ Subcommand add_eval_command(CLI::App& app) {
   cmd->add_option("--max-dt", opt->max_dt_s,
                   "Largest time difference [s] for associating a ground-truth and an estimated "
                   "pose")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1e-6, 1e6, "POSITIVE"))
       ->capture_default_str();
   return {cmd, [opt] { return run_eval(*opt); }};
 }

@@ -77,7 +77,7 @@ Subcommand add_info_command(CLI::App& app) {
       ->check(CLI::IsMember(io::dataset_format_names()));
   cmd->add_option("--depth-scale", opt->depth_scale,
                   "Raw depth units per metre (overrides camera.yaml and the format default)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1e-6, 1e9, "POSITIVE"));
   return {cmd, [opt] { return run_info(*opt); }};
 }
 
