@@ -31,6 +31,16 @@ Vec3 as3(const VecX& x) {
   return Vec3(x[0], x[1], x[2]);
 }
 
+TEST(Skew, IsTheCrossProductMatrix) {
+  RandomSource rng(9);
+  for (int i = 0; i < kSamples; ++i) {
+    const Vec3 v = rng.normal_vec3();
+    const Vec3 w = rng.normal_vec3();
+    EXPECT_TRUE((skew(v) * w).isApprox(v.cross(w), 1e-14));
+    EXPECT_TRUE(skew(v).transpose().isApprox(-skew(v)));
+  }
+}
+
 TEST(Quaternion, MultiplyMatchesEigenHamiltonProduct) {
   RandomSource rng(1);
   for (int i = 0; i < kSamples; ++i) {

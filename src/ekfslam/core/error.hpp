@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace ekfslam {
 
@@ -25,5 +26,14 @@ class ConfigError : public Error {
  public:
   using Error::Error;
 };
+
+/// Throws ConfigError "FIELD = VALUE: must be RULE" unless `ok`: the one form every
+/// config struct's validation uses.
+inline void require_config(bool ok, std::string_view field, std::string_view rule, double value) {
+  if (!ok) {
+    throw ConfigError(std::string(field) + " = " + std::to_string(value) + ": must be " +
+                      std::string(rule));
+  }
+}
 
 }  // namespace ekfslam

@@ -7,12 +7,6 @@
 namespace ekfslam::core {
 namespace {
 
-Mat3 skew(const Vec3& v) {
-  Mat3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
-
 // Jacobian of (w² − |u|²) v + 2 (u·v) u + sign · 2 w (u × v) with respect to [w, u].
 Mat34 rotation_jacobian_q(const Quat& q, const Vec3& v, double sign) {
   const double w = q[0];
@@ -25,6 +19,12 @@ Mat34 rotation_jacobian_q(const Quat& q, const Vec3& v, double sign) {
 }
 
 }  // namespace
+
+Mat3 skew(const Vec3& v) {
+  Mat3 S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
 
 Quat quat_identity() {
   return Quat(1.0, 0.0, 0.0, 0.0);

@@ -11,6 +11,9 @@
 
 namespace ekfslam::core {
 
+/// The cross-product matrix [v]×: skew(v) w = v × w.
+Mat3 skew(const Vec3& v);
+
 /// The identity rotation [1, 0, 0, 0].
 Quat quat_identity();
 

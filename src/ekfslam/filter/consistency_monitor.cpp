@@ -11,10 +11,7 @@ namespace ekfslam::filter {
 namespace {
 
 void require(bool ok, const char* field, const char* rule, double value) {
-  if (!ok) {
-    throw ConfigError(std::string("ConsistencyConfig.") + field + " = " + std::to_string(value) +
-                      ": must be " + rule);
-  }
+  require_config(ok, std::string("ConsistencyConfig.") + field, rule, value);
 }
 
 bool is_probability(double p) {

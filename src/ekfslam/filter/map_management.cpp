@@ -12,10 +12,7 @@ namespace ekfslam::filter {
 namespace {
 
 void require(bool ok, const char* field, const char* rule, double value) {
-  if (!ok) {
-    throw ConfigError(std::string("MapManagementConfig.") + field + " = " + std::to_string(value) +
-                      ": must be " + rule);
-  }
+  require_config(ok, std::string("MapManagementConfig.") + field, rule, value);
 }
 
 void require_image_size(int width, int height, const char* where) {

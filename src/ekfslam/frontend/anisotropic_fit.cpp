@@ -10,12 +10,6 @@ namespace {
 using Mat36 = Eigen::Matrix<double, 3, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-Mat3 skew(const Vec3& v) {
-  Mat3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
-
 }  // namespace
 
 std::optional<core::Pose> refine_rigid_transform(
@@ -39,7 +33,7 @@ std::optional<core::Pose> refine_rigid_transform(
       }
       // d(predicted dst)/dδ at δ = 0 for Exp(δ) T: [−[y]×, I].
       Mat36 J;
-      J.leftCols<3>() = -skew(y);
+      J.leftCols<3>() = -core::skew(y);
       J.rightCols<3>().setIdentity();
       const Mat36 WJ = C.solve(J);  // W J with W = C⁻¹
       H.noalias() += J.transpose() * WJ;

@@ -21,36 +21,32 @@ constexpr int kOrbDefaultFeatures = 500;
 constexpr std::size_t kSiftDimension = 128;  // floats
 constexpr std::size_t kOrbDimension = 32;    // bytes
 
-void require(bool ok, const std::string& field, const std::string& rule, double value) {
-  if (!ok) {
-    throw ConfigError(field + " = " + std::to_string(value) + ": must be " + rule);
-  }
-}
-
 void validate(const IntensityMapping& m) {
-  require(std::isfinite(m.low_percentile) && m.low_percentile >= 0.0 && m.low_percentile < 100.0,
-          "IntensityMapping.low_percentile", "in [0, 100)", m.low_percentile);
-  require(std::isfinite(m.high_percentile) && m.high_percentile > m.low_percentile &&
-              m.high_percentile <= 100.0,
-          "IntensityMapping.high_percentile", "in (low_percentile, 100]", m.high_percentile);
-  require(std::isfinite(m.gamma) && m.gamma > 0.0, "IntensityMapping.gamma", "finite and > 0",
-          m.gamma);
+  require_config(
+      std::isfinite(m.low_percentile) && m.low_percentile >= 0.0 && m.low_percentile < 100.0,
+      "IntensityMapping.low_percentile", "in [0, 100)", m.low_percentile);
+  require_config(std::isfinite(m.high_percentile) && m.high_percentile > m.low_percentile &&
+                     m.high_percentile <= 100.0,
+                 "IntensityMapping.high_percentile", "in (low_percentile, 100]", m.high_percentile);
+  require_config(std::isfinite(m.gamma) && m.gamma > 0.0, "IntensityMapping.gamma",
+                 "finite and > 0", m.gamma);
 }
 
 void validate(const FeatureConfig& c) {
-  require(c.max_features >= 0, "FeatureConfig.max_features", ">= 0 (0 = detector default)",
-          c.max_features);
-  require(std::isfinite(c.min_confidence_ratio) && c.min_confidence_ratio >= 0.0 &&
-              c.min_confidence_ratio <= 1.0,
-          "FeatureConfig.min_confidence_ratio", "in [0, 1]", c.min_confidence_ratio);
-  require(std::isfinite(c.sift_contrast_threshold) && c.sift_contrast_threshold >= 0.0,
-          "FeatureConfig.sift_contrast_threshold", "finite and >= 0", c.sift_contrast_threshold);
-  require(std::isfinite(c.sift_edge_threshold) && c.sift_edge_threshold > 0.0,
-          "FeatureConfig.sift_edge_threshold", "finite and > 0", c.sift_edge_threshold);
-  require(c.sift_octave_layers >= 1, "FeatureConfig.sift_octave_layers", ">= 1",
-          c.sift_octave_layers);
-  require(c.detection_max_width >= 0, "FeatureConfig.detection_max_width", ">= 0 (0 = never)",
-          c.detection_max_width);
+  require_config(c.max_features >= 0, "FeatureConfig.max_features", ">= 0 (0 = detector default)",
+                 c.max_features);
+  require_config(std::isfinite(c.min_confidence_ratio) && c.min_confidence_ratio >= 0.0 &&
+                     c.min_confidence_ratio <= 1.0,
+                 "FeatureConfig.min_confidence_ratio", "in [0, 1]", c.min_confidence_ratio);
+  require_config(std::isfinite(c.sift_contrast_threshold) && c.sift_contrast_threshold >= 0.0,
+                 "FeatureConfig.sift_contrast_threshold", "finite and >= 0",
+                 c.sift_contrast_threshold);
+  require_config(std::isfinite(c.sift_edge_threshold) && c.sift_edge_threshold > 0.0,
+                 "FeatureConfig.sift_edge_threshold", "finite and > 0", c.sift_edge_threshold);
+  require_config(c.sift_octave_layers >= 1, "FeatureConfig.sift_octave_layers", ">= 1",
+                 c.sift_octave_layers);
+  require_config(c.detection_max_width >= 0, "FeatureConfig.detection_max_width",
+                 ">= 0 (0 = never)", c.detection_max_width);
   validate(c.intensity);
 }
 

@@ -1,25 +1,14 @@
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <string>
 
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/frontend/anisotropic_fit.hpp"
 
 namespace ekfslam::frontend {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-void require(bool ok, const char* field, const std::string& rule, double value) {
-  if (!ok) {
-    throw ConfigError(std::string(field) + " = " + std::to_string(value) + ": must be " + rule);
-  }
-}
 
 bool positive(double x) {
   return std::isfinite(x) && x > 0.0;
@@ -28,27 +17,28 @@ bool positive(double x) {
 }  // namespace
 
 void validate(const VroConfig& c) {
-  require(positive(c.ransac.inlier_base_m), "ransac.inlier_base_m", "> 0", c.ransac.inlier_base_m);
-  require(std::isfinite(c.ransac.inlier_depth_ratio) && c.ransac.inlier_depth_ratio >= 0.0,
-          "ransac.inlier_depth_ratio", ">= 0", c.ransac.inlier_depth_ratio);
-  require(c.ransac.confidence > 0.0 && c.ransac.confidence < 1.0, "ransac.confidence", "in (0, 1)",
-          c.ransac.confidence);
-  require(c.ransac.max_iterations >= 1, "ransac.max_iterations", ">= 1",
-          static_cast<double>(c.ransac.max_iterations));
-  require(c.ransac.min_inliers >= 3, "ransac.min_inliers", ">= 3",
-          static_cast<double>(c.ransac.min_inliers));
-  require(c.bootstrap.resamples >= 10, "bootstrap.resamples", ">= 10",
-          static_cast<double>(c.bootstrap.resamples));
-  require(positive(c.bootstrap.translation_floor_m), "bootstrap.translation_floor_m", "> 0",
-          c.bootstrap.translation_floor_m);
-  require(positive(c.bootstrap.rotation_floor), "bootstrap.rotation_floor", "> 0",
-          c.bootstrap.rotation_floor);
-  require(positive(c.failure_sigma_translation_m), "vro.failure_sigma_translation_m", "> 0",
-          c.failure_sigma_translation_m);
-  require(positive(c.failure_sigma_rotation), "vro.failure_sigma_rotation", "> 0",
-          c.failure_sigma_rotation);
-  require(c.matching.ratio > 0.0 && c.matching.ratio <= 1.0, "matching.ratio", "in (0, 1]",
-          c.matching.ratio);
+  require_config(positive(c.ransac.inlier_base_m), "ransac.inlier_base_m", "> 0",
+                 c.ransac.inlier_base_m);
+  require_config(std::isfinite(c.ransac.inlier_depth_ratio) && c.ransac.inlier_depth_ratio >= 0.0,
+                 "ransac.inlier_depth_ratio", ">= 0", c.ransac.inlier_depth_ratio);
+  require_config(c.ransac.confidence > 0.0 && c.ransac.confidence < 1.0, "ransac.confidence",
+                 "in (0, 1)", c.ransac.confidence);
+  require_config(c.ransac.max_iterations >= 1, "ransac.max_iterations", ">= 1",
+                 static_cast<double>(c.ransac.max_iterations));
+  require_config(c.ransac.min_inliers >= 3, "ransac.min_inliers", ">= 3",
+                 static_cast<double>(c.ransac.min_inliers));
+  require_config(c.bootstrap.resamples >= 10, "bootstrap.resamples", ">= 10",
+                 static_cast<double>(c.bootstrap.resamples));
+  require_config(positive(c.bootstrap.translation_floor_m), "bootstrap.translation_floor_m", "> 0",
+                 c.bootstrap.translation_floor_m);
+  require_config(positive(c.bootstrap.rotation_floor), "bootstrap.rotation_floor", "> 0",
+                 c.bootstrap.rotation_floor);
+  require_config(positive(c.failure_sigma_translation_m), "vro.failure_sigma_translation_m", "> 0",
+                 c.failure_sigma_translation_m);
+  require_config(positive(c.failure_sigma_rotation), "vro.failure_sigma_rotation", "> 0",
+                 c.failure_sigma_rotation);
+  require_config(c.matching.ratio > 0.0 && c.matching.ratio <= 1.0, "matching.ratio", "in (0, 1]",
+                 c.matching.ratio);
 }
 
 const char* to_string(VroStatus status) {
@@ -100,9 +90,9 @@ VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSourc
     has_previous_ = true;
   }
   VroResult result;
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = core::now();
   current_ = extractor_.extract(frame);
-  result.timing.features_ms = ms_since(t0);
+  result.timing.features_ms = core::ms_since(t0);
   result.keypoints = current_.keypoints.size();
 
   const bool usable = current_.keypoints.size() >= config_.ransac.min_inliers;
@@ -116,17 +106,17 @@ VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSourc
   }
 
   // SPEC §2.3: match k−1 ↔ k.
-  t0 = std::chrono::steady_clock::now();
+  t0 = core::now();
   const std::vector<Match> matches =
       match_descriptors(previous_.descriptors, current_.descriptors, config_.matching);
-  result.timing.matching_ms = ms_since(t0);
+  result.timing.matching_ms = core::ms_since(t0);
   result.matches = matches.size();
   if (matches.size() < config_.ransac.min_inliers) {
     return failure(VroStatus::too_few_matches, result);
   }
 
   // SPEC §2.4–2.5: RANSAC for T_prev_cur, mapping current points into the previous frame.
-  t0 = std::chrono::steady_clock::now();
+  t0 = core::now();
   std::vector<Vec3> src, dst;
   src.reserve(matches.size());
   dst.reserve(matches.size());
@@ -135,7 +125,7 @@ VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSourc
     dst.push_back(previous_.keypoints[m.previous].p_cam);
   }
   const RansacResult ransac = ransac_rigid_transform(src, dst, config_.ransac, rng);
-  result.timing.ransac_ms = ms_since(t0);
+  result.timing.ransac_ms = core::ms_since(t0);
   result.iterations = ransac.iterations;
   result.inliers = ransac.inliers.size();
   if (ransac.status == RansacStatus::degenerate) {
@@ -146,7 +136,7 @@ VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSourc
   }
 
   // The inlier pairs, with their points' covariances for the anisotropic fit.
-  t0 = std::chrono::steady_clock::now();
+  t0 = core::now();
   const bool anisotropic = config_.fit == VroFit::anisotropic;
   std::vector<Vec3> src_in, dst_in;
   std::vector<Mat3> src_cov, dst_cov;
@@ -171,13 +161,13 @@ VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSourc
     }
     T_prev_cur = *refined;
   }
-  result.timing.ransac_ms += ms_since(t0);
+  result.timing.ransac_ms += core::ms_since(t0);
 
   // SPEC §2.6: bootstrap covariance over the inlier pairs.
-  t0 = std::chrono::steady_clock::now();
+  t0 = core::now();
   const auto covariance =
       bootstrap_covariance(src_in, dst_in, T_prev_cur, config_.bootstrap, rng, src_cov, dst_cov);
-  result.timing.covariance_ms = ms_since(t0);
+  result.timing.covariance_ms = core::ms_since(t0);
   if (!covariance) {
     return failure(VroStatus::no_covariance, result);
   }

@@ -1,17 +1,11 @@
 #include "ekfslam/pipeline/ekf_slam.hpp"
 
-#include <chrono>
-
+#include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/filter/state_operations.hpp"
 #include "ekfslam/pipeline/step_from_vro.hpp"
 
 namespace ekfslam::pipeline {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 Mat7 diagonal_pose_covariance(double sigma_t, double sigma_q) {
   Mat7 P = Mat7::Zero();
@@ -47,7 +41,7 @@ StepResult EkfSlamEstimator::process(const io::Frame& frame) {
   const frontend::VroResult vro = vro_.process(frame, rng_);
   StepResult step = step_from_vro(frame, vro);
   FilterDiagnostics diag;
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = core::now();
 
   if (!started_) {
     // SPEC §3: the first process starts at the first frame, whose keypoints seed the map.
@@ -81,7 +75,7 @@ StepResult EkfSlamEstimator::process(const io::Frame& frame) {
   }
 
   diag.map_size = state_.feature_count();
-  const double total_ms = ms_since(t0);
+  const double total_ms = core::ms_since(t0);
   // Whatever the named stages did not measure is map management and new processes.
   diag.map_ms =
       total_ms - diag.predict_match_ms - diag.ransac_ms - diag.update_ms - diag.consistency_ms;
@@ -152,7 +146,7 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
                                                        filter::IndividualCompatibilityResult& icm,
                                                        FilterDiagnostics& diag) {
   const camera::PinholeCamera& camera = frame.camera;
-  auto t = std::chrono::steady_clock::now();
+  auto t = core::now();
   // SPEC §4.B: prediction and individually compatible matches.
   filter::predict(state_, vro.T_prev_cur, vro.covariance);
   icm = filter::find_individually_compatible_matches(
@@ -162,15 +156,15 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
   }
   diag.predicted_visible = icm.predicted_visible.size();
   diag.icms = icm.matches.size();
-  diag.predict_match_ms += ms_since(t);
-  t = std::chrono::steady_clock::now();
+  diag.predict_match_ms += core::ms_since(t);
+  t = core::now();
 
   // SPEC §4.C: 3-point RANSAC inside the EKF → low-innovation inliers.
   const filter::FilterRansacResult ransac = filter::find_low_innovation_inliers(
       state_, icm.matches, camera, config_.ransac, config_.update, rng_);
   diag.hypotheses = ransac.hypotheses;
-  diag.ransac_ms += ms_since(t);
-  t = std::chrono::steady_clock::now();
+  diag.ransac_ms += core::ms_since(t);
+  t = core::now();
 
   // SPEC §4.D: partial update 1 with the LIIs.
   std::vector<filter::Observation> observations;
@@ -198,15 +192,15 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
     state_.features[m.feature].record_inlier(m.prior_nis);
     inlier_features.push_back(m.feature);
   }
-  diag.update_ms += ms_since(t);
+  diag.update_ms += core::ms_since(t);
   return inlier_features;
 }
 
 bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_features,
                                         FilterDiagnostics& diag) {
-  const auto t = std::chrono::steady_clock::now();
+  const auto t = core::now();
   const filter::ConsistencyResult result = monitor_.test(state_, inlier_features);
-  diag.consistency_ms += ms_since(t);
+  diag.consistency_ms += core::ms_since(t);
   diag.tested = result.tested;
   diag.stable_features = result.stable;
   diag.pass_ratio = result.pass_ratio;

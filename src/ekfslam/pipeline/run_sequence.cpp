@@ -1,22 +1,17 @@
 #include "ekfslam/pipeline/run_sequence.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numbers>
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/quaternion.hpp"
+#include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 #include "ekfslam/pipeline/vro_estimator.hpp"
 
 namespace ekfslam::pipeline {
 namespace {
-
-double ms_between(std::chrono::steady_clock::time_point a,
-                  std::chrono::steady_clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
@@ -106,7 +101,7 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
   double process_ms = 0.0, load_ms = 0.0;
   std::vector<std::pair<std::string, double>> stage_sums;
   for (std::size_t i = range.begin; i < range.end; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const core::TimePoint load_start = core::now();
     std::optional<io::Frame> frame;
     try {
       frame.emplace(dataset.frame(i));
@@ -115,11 +110,10 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
       observer.on_frame_error(i, dataset.timestamp(i), e.what());
       continue;
     }
-    const auto t1 = std::chrono::steady_clock::now();
+    load_ms += core::ms_since(load_start);
+    const core::TimePoint process_start = core::now();
     const StepResult step = estimator.process(*frame);
-    const auto t2 = std::chrono::steady_clock::now();
-    load_ms += ms_between(t0, t1);
-    process_ms += ms_between(t1, t2);
+    process_ms += core::ms_since(process_start);
     ++summary.steps;
     summary.vro_failures += step.vro_failed ? 1 : 0;
     if (step.filter) {
