@@ -52,25 +52,25 @@ StepResult EkfSlamEstimator::process(const io::Frame& frame) {
                   features, all_indices(features.keypoints.size()), frame.camera, diag);
     started_ = true;
   } else {
-    const filter::EkfState previous = state_;  // x̂_{k−1|k−1}, where a reset starts
+    const core::Pose T_world_previous = state_.T_world_cam();  // x̂_{k−1|k−1}: resets start here
     filter::IndividualCompatibilityResult icm;
     if (vro.failed()) {
       reset_pending_ = with_reset_;  // SPEC §8: ekf-fr starts anew at the next good frame
     }
     if (reset_pending_ && vro.ok()) {
-      reset_and_rerun(frame, vro, previous, icm, diag);
+      reset_and_rerun(frame, vro, T_world_previous, icm, diag);
       diag.reset_reason = "vro_failure";
       reset_pending_ = false;
     } else {
       remove_obsolete_features(diag);                                     // SPEC §6
       const auto inliers = filter_step(frame, vro, icm, diag);            // SPEC §4.B–E
       if (with_reset_ && vro.ok() && !test_consistency(inliers, diag)) {  // SPEC §4.F, §5
-        reset_and_rerun(frame, vro, previous, icm, diag);
+        reset_and_rerun(frame, vro, T_world_previous, icm, diag);
         diag.reset_reason = "consistency";
       }
     }
-    if (!restart_if_unhealthy(frame, vro, previous, diag)) {  // SPEC §8
-      add_new_features(frame, vro, icm, diag);                // SPEC §6
+    if (!restart_if_unhealthy(frame, vro, T_world_previous, diag)) {  // SPEC §8
+      add_new_features(frame, vro, icm, diag);                        // SPEC §6
     }
   }
 
@@ -212,7 +212,7 @@ bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_f
 }
 
 void EkfSlamEstimator::reset_and_rerun(const io::Frame& frame, const frontend::VroResult& vro,
-                                       const filter::EkfState& previous,
+                                       const core::Pose& T_world_previous,
                                        filter::IndividualCompatibilityResult& icm,
                                        FilterDiagnostics& diag) {
   // SPEC §5: a new process from x̂_{k−1|k−1}: the pose is kept, P holds the VRO pose-change
@@ -230,19 +230,18 @@ void EkfSlamEstimator::reset_and_rerun(const io::Frame& frame, const frontend::V
   diag.stable_features = before.stable_features;
   diag.pass_ratio = before.pass_ratio;
   diag.stable_nis = before.stable_nis;
-  diag.features_removed = before.features_removed + previous.feature_count();
+  diag.features_removed = before.features_removed + state_.feature_count();  // the old map
   diag.predict_match_ms = before.predict_match_ms;  // the first pass's time counts too
   diag.ransac_ms = before.ransac_ms;
   diag.update_ms = before.update_ms;
   diag.consistency_ms = before.consistency_ms;
-  start_process(previous.T_world_cam(), P_pose, vro_.previous_features(), candidates, frame.camera,
-                diag);
+  start_process(T_world_previous, P_pose, vro_.previous_features(), candidates, frame.camera, diag);
   filter_step(frame, vro, icm, diag);  // step k again, in the new process
   diag.reset = true;
 }
 
 bool EkfSlamEstimator::restart_if_unhealthy(const io::Frame& frame, const frontend::VroResult& vro,
-                                            const filter::EkfState& previous,
+                                            const core::Pose& T_world_previous,
                                             FilterDiagnostics& diag) {
   const bool finite = state_.x.allFinite() && state_.P.allFinite();
   const filter::CovarianceHealth health =
@@ -253,7 +252,7 @@ bool EkfSlamEstimator::restart_if_unhealthy(const io::Frame& frame, const fronte
   }
   // A covariance that is not positive definite or a NaN anywhere: start a new process at
   // the dead-reckoned pose rather than let it reach the output (SPEC §8).
-  const core::Pose T = core::compose(previous.T_world_cam(), vro.T_prev_cur);
+  const core::Pose T = core::compose(T_world_previous, vro.T_prev_cur);
   Mat7 P_pose = Mat7::Zero();
   P_pose.diagonal() = vro.covariance.diagonal();
   std::vector<std::size_t> candidates;

@@ -61,12 +61,12 @@ class EkfSlamEstimator : public Estimator {
   bool test_consistency(const std::vector<std::size_t>& inlier_features, FilterDiagnostics& diag);
   // SPEC §5 reset: a new process from step k−1, then step k again.
   void reset_and_rerun(const io::Frame& frame, const frontend::VroResult& vro,
-                       const filter::EkfState& previous, filter::IndividualCompatibilityResult& icm,
-                       FilterDiagnostics& diag);
+                       const core::Pose& T_world_previous,
+                       filter::IndividualCompatibilityResult& icm, FilterDiagnostics& diag);
   // SPEC §8: a covariance that is not positive definite or a NaN forces a new process at
   // the dead-reckoned pose, its map from frame k; returns whether it did.
   bool restart_if_unhealthy(const io::Frame& frame, const frontend::VroResult& vro,
-                            const filter::EkfState& previous, FilterDiagnostics& diag);
+                            const core::Pose& T_world_previous, FilterDiagnostics& diag);
   // SPEC §6: new features from the VRO inliers of frame k not already in the map.
   void add_new_features(const io::Frame& frame, const frontend::VroResult& vro,
                         const filter::IndividualCompatibilityResult& icm, FilterDiagnostics& diag);
