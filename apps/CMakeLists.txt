@@ -3,8 +3,9 @@ add_executable(ekfslam
   ekfslam/info_command.cpp
   ekfslam/config_command.cpp
   ekfslam/run_command.cpp
-  ekfslam/eval_command.cpp)
-target_link_libraries(ekfslam PRIVATE ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::io CLI11::CLI11)
+  ekfslam/eval_command.cpp
+  ekfslam/simulate_command.cpp)
+target_link_libraries(ekfslam PRIVATE ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::sim ekfslam::io CLI11::CLI11)
 ekfslam_set_warnings(ekfslam)
 
 # A small generated dataset so that `make demo` has data on a fresh machine.

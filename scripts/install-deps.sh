@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev
   libopencv-dev libopencv-contrib-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

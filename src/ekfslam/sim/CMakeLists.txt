@@ -1,3 +1,12 @@
 ekfslam_add_module(sim
-  SOURCES wall_scene.cpp
-  DEPS ekfslam::io ekfslam::camera ekfslam::core opencv_core)
+  SOURCES
+    wall_scene.cpp
+    albedo_texture.cpp
+    triangle_mesh.cpp
+    ray_scene.cpp
+    terrain.cpp
+    loop_trajectory.cpp
+    tof_camera.cpp
+    scenarios.cpp
+    simulation.cpp
+  DEPS ekfslam::io ekfslam::camera ekfslam::core embree opencv_core opencv_imgproc)

@@ -1,0 +1,164 @@
+#include "ekfslam/sim/scenarios.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/core/random.hpp"
+
+namespace ekfslam::sim {
+namespace {
+
+Scenario outdoor(int number, double length, double aspect, std::vector<double> amplitudes,
+                 std::vector<double> phases, double roughness, const std::string& what) {
+  Scenario s;
+  s.name = "paper-outdoor-" + std::to_string(number);
+  s.description = "outdoor loop of " + std::to_string(length).substr(0, 5) + " m, " + what;
+  s.kind = SceneKind::outdoor;
+  s.loop_length_m = length;
+  s.shape.aspect = aspect;
+  s.shape.harmonic_amplitudes = std::move(amplitudes);
+  s.shape.harmonic_phases = std::move(phases);
+  s.scene_seed = 1000 + static_cast<std::uint64_t>(number);
+  s.roughness = roughness;
+  return s;
+}
+
+Scenario indoor(int number, double length, double aspect, double roughness,
+                const std::string& what) {
+  Scenario s;
+  s.name = "paper-indoor-" + std::to_string(number);
+  s.description = "indoor loop of " + std::to_string(length).substr(0, 5) + " m, " + what;
+  s.kind = SceneKind::indoor;
+  s.loop_length_m = length;
+  s.shape.aspect = aspect;
+  s.shape.superellipse_exponent = 4.0;
+  s.scene_seed = 2000 + static_cast<std::uint64_t>(number);
+  s.roughness = roughness;
+  return s;
+}
+
+// Materials: mean albedo and texture contrast of each surface kind.
+constexpr double kFloorAlbedo = 0.45, kFloorContrast = 0.7;  // outdoor mats over sand bags
+constexpr double kWallAlbedo = 0.7, kWallContrast = 0.35;
+constexpr double kSoilAlbedo = 0.35, kSoilContrast = 0.75;
+constexpr double kRockAlbedo = 0.5, kRockContrast = 0.5;
+constexpr double kShrubAlbedo = 0.3, kShrubContrast = 0.8;
+
+void build_indoor(const Scenario& sc, core::RandomSource& rng, World& world) {
+  const auto [lo, hi] = world.path.bounds();
+  const double margin = 1.6;
+  const double x0 = lo.x() - margin, x1 = hi.x() + margin;
+  const double z0 = lo.y() - margin, z1 = hi.y() + margin;
+  // Sand bags under the mats: elongated bumps 4–10 cm high, several on the path.
+  const int bags = static_cast<int>(sc.roughness * (x1 - x0) * (z1 - z0) / 3.0);
+  for (int i = 0; i < bags; ++i) {
+    world.terrain.add_bump({rng.uniform(x0, x1), rng.uniform(z0, z1), rng.uniform(0.2, 0.35),
+                            rng.uniform(0.1, 0.15), rng.uniform(0.0, std::numbers::pi),
+                            sc.roughness * rng.uniform(0.04, 0.1)});
+  }
+  const auto elevation = [&](double x, double z) { return world.terrain.elevation(x, z); };
+  world.scene.add(heightfield_mesh(elevation, x0, x1, z0, z1, 0.04),
+                  Material{kFloorAlbedo, kFloorContrast, rng.engine()()});
+  // Walls 2.5 m high, 10 cm thick.
+  const double top = -2.5, t = 0.1;
+  const Material wall{kWallAlbedo, kWallContrast, rng.engine()()};
+  world.scene.add(box_mesh(Vec3(x0 - t, top, z0 - t), Vec3(x1 + t, 0.1, z0)), wall);
+  world.scene.add(box_mesh(Vec3(x0 - t, top, z1), Vec3(x1 + t, 0.1, z1 + t)), wall);
+  world.scene.add(box_mesh(Vec3(x0 - t, top, z0), Vec3(x0, 0.1, z1)), wall);
+  world.scene.add(box_mesh(Vec3(x1, top, z0), Vec3(x1 + t, 0.1, z1)), wall);
+  // Furniture-sized boxes away from the path (the robot must not drive through them).
+  for (int placed = 0, tries = 0; placed < 10 && tries < 500; ++tries) {
+    const double sx = rng.uniform(0.3, 1.0), sz = rng.uniform(0.3, 1.0), sy = rng.uniform(0.4, 1.1);
+    const double cx = rng.uniform(x0 + sx, x1 - sx), cz = rng.uniform(z0 + sz, z1 - sz);
+    if (world.path.distance_to(cx, cz) < 0.7 + std::hypot(sx, sz) * 0.5) {
+      continue;
+    }
+    const double base = -world.terrain.elevation(cx, cz) + 0.05;
+    world.scene.add(box_mesh(Vec3(cx - 0.5 * sx, base - sy, cz - 0.5 * sz),
+                             Vec3(cx + 0.5 * sx, base, cz + 0.5 * sz)),
+                    Material{rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.7), rng.engine()()});
+    ++placed;
+  }
+}
+
+void build_outdoor(const Scenario& sc, core::RandomSource& rng, World& world) {
+  // Hills that tilt the robot in pitch and roll, and roughness down to a few cm.
+  const double r = sc.roughness;
+  world.terrain.add_octave({14.0, 0.9 * r, rng.engine()()});
+  world.terrain.add_octave({5.0, 0.25 * r, rng.engine()()});
+  world.terrain.add_octave({1.5, 0.06 * r, rng.engine()()});
+  world.terrain.add_octave({0.4, 0.015 * r, rng.engine()()});
+  const auto [lo, hi] = world.path.bounds();
+  const double margin = 10.0;  // the camera sees up to 10 m
+  const double x0 = lo.x() - margin, x1 = hi.x() + margin;
+  const double z0 = lo.y() - margin, z1 = hi.y() + margin;
+  const auto elevation = [&](double x, double z) { return world.terrain.elevation(x, z); };
+  world.scene.add(heightfield_mesh(elevation, x0, x1, z0, z1, 0.1),
+                  Material{kSoilAlbedo, kSoilContrast, rng.engine()()});
+  const double area = (x1 - x0) * (z1 - z0);
+  TriangleMesh rocks, shrubs;
+  const int n_rocks = static_cast<int>(area / 1.5), n_shrubs = static_cast<int>(area / 12.0);
+  for (int i = 0; i < n_rocks; ++i) {
+    const double radius = 0.05 + 0.35 * std::pow(rng.uniform(), 2.0);
+    const double x = rng.uniform(x0, x1), z = rng.uniform(z0, z1);
+    if (world.path.distance_to(x, z) < 0.45 + radius) {
+      continue;
+    }
+    rocks.append(rock_mesh(Vec3(x, -world.terrain.elevation(x, z) - 0.2 * radius, z), radius, 0.25,
+                           0.7, rng));
+  }
+  for (int i = 0; i < n_shrubs; ++i) {
+    const double radius = rng.uniform(0.25, 0.7);
+    const double x = rng.uniform(x0, x1), z = rng.uniform(z0, z1);
+    if (world.path.distance_to(x, z) < 0.5 + radius) {
+      continue;
+    }
+    shrubs.append(shrub_mesh(Vec3(x, -world.terrain.elevation(x, z), z), radius,
+                             rng.uniform(0.3, 0.9), 250, 0.06, rng));
+  }
+  world.scene.add(rocks, Material{kRockAlbedo, kRockContrast, rng.engine()()});
+  world.scene.add(shrubs, Material{kShrubAlbedo, kShrubContrast, rng.engine()()});
+}
+
+}  // namespace
+
+const std::vector<Scenario>& scenarios() {
+  static const std::vector<Scenario> all = {
+      outdoor(1, 37.27, 0.8, {0.12, 0.05}, {0.3, 1.1}, 0.7, "gentle slopes"),
+      outdoor(2, 39.17, 1.2, {0.08, 0.1}, {1.7, 0.4}, 1.0, "rolling hills"),
+      outdoor(3, 44.53, 0.7, {0.15, 0.04, 0.03}, {2.2, 0.9, 0.1}, 1.2, "rough slopes"),
+      outdoor(4, 41.28, 1.0, {0.1, 0.08}, {0.5, 2.5}, 1.4, "rough hills"),
+      indoor(5, 19.72, 0.55, 0.8, "a few sand bags under mats"),
+      indoor(6, 17.66, 0.7, 1.0, "sand bags under mats"),
+      indoor(7, 16.45, 0.8, 1.2, "sand bags under mats, boxes"),
+      indoor(8, 17.59, 0.6, 1.4, "many sand bags under mats"),
+  };
+  return all;
+}
+
+const Scenario& find_scenario(const std::string& name) {
+  std::string known;
+  for (const Scenario& s : scenarios()) {
+    if (s.name == name) {
+      return s;
+    }
+    known += (known.empty() ? "" : ", ") + s.name;
+  }
+  throw ConfigError("unknown scenario '" + name + "' (known: " + known + ")");
+}
+
+World build_world(const Scenario& scenario) {
+  core::RandomSource rng(scenario.scene_seed);
+  World world{RayScene{}, Terrain{}, LoopPath(scenario.shape, scenario.loop_length_m)};
+  if (scenario.kind == SceneKind::indoor) {
+    build_indoor(scenario, rng, world);
+  } else {
+    build_outdoor(scenario, rng, world);
+  }
+  world.scene.commit();
+  return world;
+}
+
+}  // namespace ekfslam::sim

@@ -1,0 +1,3 @@
+ekfslam_add_test(test_sim
+  SOURCES test_tof_camera.cpp test_loop_trajectory.cpp test_simulation.cpp
+  DEPS ekfslam::sim ekfslam::frontend ekfslam::io)
