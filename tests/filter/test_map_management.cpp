@@ -47,6 +47,26 @@ TEST(MapManagement, ObsoleteFeaturesAreJudgedOncePredictedThreeTimes) {
   EXPECT_EQ(obsolete_features(features, strict), (std::vector<std::size_t>{0, 1, 2, 3}));
 }
 
+TEST(MapManagement, FeaturesThatLeftTheViewAreRemoved) {
+  FeatureInfo feature;
+  for (int i = 0; i < 10; ++i) {  // a well-tracked feature
+    feature.record_predicted_visible();
+    feature.record_inlier(1.0);
+  }
+  feature.record_out_of_view();
+  feature.record_out_of_view();
+  EXPECT_FALSE(is_obsolete(feature));  // 2 steps out of view: may come back
+  feature.record_predicted_visible();  // it did: the count restarts
+  feature.record_out_of_view();
+  feature.record_out_of_view();
+  EXPECT_FALSE(is_obsolete(feature));
+  feature.record_out_of_view();
+  EXPECT_TRUE(is_obsolete(feature));  // 3 in a row: left behind
+  MapManagementConfig patient;
+  patient.max_steps_out_of_view = 4;
+  EXPECT_FALSE(is_obsolete(feature, patient));
+}
+
 TEST(MapManagement, ObsoleteFeaturesOfAState) {
   core::RandomSource rng(601);
   EkfState state = test::random_state(rng, 4);

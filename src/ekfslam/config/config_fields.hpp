@@ -116,6 +116,7 @@ void visit_fields(Visitor& v, Config& c) {
   v.section("map", [&] {
     v.number("min_observed_ratio", mm.min_observed_ratio, 0.0, 1.0);
     v.integer("min_predictions_to_judge", mm.min_predictions_to_judge, 1, 10000);
+    v.integer("max_steps_out_of_view", mm.max_steps_out_of_view, 1, 10000);
     v.integer("target_features", mm.target_features, std::size_t{1}, std::size_t{5000});
   });
 

@@ -63,7 +63,13 @@ struct FeatureInfo {
   double nis_sum = 0.0;             ///< Σ of its prior NIS over those steps
   double last_nis = 0.0;            ///< the most recent one
 
-  void record_predicted_visible() { ++times_predicted_visible; }
+  int steps_out_of_view = 0;  ///< consecutive steps not predicted visible (SPEC §6)
+
+  void record_predicted_visible() {
+    ++times_predicted_visible;
+    steps_out_of_view = 0;
+  }
+  void record_out_of_view() { ++steps_out_of_view; }
   /// An inlier at this step, with its NIS from the prior prediction (SPEC §5).
   void record_inlier(double prior_nis) {
     ++times_observed;

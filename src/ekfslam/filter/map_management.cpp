@@ -34,13 +34,16 @@ void validate(const MapManagementConfig& c) {
           "in [0, 1]", c.min_observed_ratio);
   require(c.min_predictions_to_judge >= 1, "min_predictions_to_judge", ">= 1",
           static_cast<double>(c.min_predictions_to_judge));
+  require(c.max_steps_out_of_view >= 1, "max_steps_out_of_view", ">= 1",
+          static_cast<double>(c.max_steps_out_of_view));
   require(c.target_features >= 1, "target_features", ">= 1",
           static_cast<double>(c.target_features));
 }
 
 bool is_obsolete(const FeatureInfo& feature, const MapManagementConfig& config) {
-  return feature.times_predicted_visible >= config.min_predictions_to_judge &&
-         feature.observed_ratio() < config.min_observed_ratio;
+  return (feature.times_predicted_visible >= config.min_predictions_to_judge &&
+          feature.observed_ratio() < config.min_observed_ratio) ||
+         feature.steps_out_of_view >= config.max_steps_out_of_view;
 }
 
 std::vector<std::size_t> obsolete_features(std::span<const FeatureInfo> features,

@@ -3,6 +3,10 @@
 //
 // Removal: a feature whose observed / predicted-visible ratio is below min_observed_ratio is
 // obsolete, judged once it was predicted visible at least min_predictions_to_judge times.
+// [choice] A feature that has left the view (not predicted visible for max_steps_out_of_view
+// consecutive steps) is removed too: the map is the local map of what the camera sees, so
+// new features replace the ones left behind and the state stays bounded. Without this, a
+// map of 50 features left behind would stop all additions and the EKF would run on VRO alone.
 //
 // Addition: when fewer than target_features are tracked, up to target − tracked new ones are
 // drawn from the candidates (the frame's VRO inliers not already in the map) at random,
@@ -30,11 +34,13 @@ namespace ekfslam::filter {
 struct MapManagementConfig {
   double min_observed_ratio = 0.5;   ///< obsolete iff observed / predicted < this
   int min_predictions_to_judge = 3;  ///< judged once predicted visible this many times
+  int max_steps_out_of_view = 3;     ///< removed after this many steps out of view in a row
   std::size_t target_features = 50;  ///< add new ones while fewer are tracked, up to this
 };
 
 /// Throws ConfigError naming the field when a value is out of range:
-/// 0 ≤ min_observed_ratio ≤ 1, min_predictions_to_judge ≥ 1, target_features ≥ 1.
+/// 0 ≤ min_observed_ratio ≤ 1, min_predictions_to_judge ≥ 1, max_steps_out_of_view ≥ 1,
+/// target_features ≥ 1.
 void validate(const MapManagementConfig& config);
 
 /// Whether one feature is obsolete (see the header comment).
