@@ -1,28 +1,33 @@
 #!/usr/bin/env bash
-# The demo: vro, ekf and ekf-fr on the sample dataset the build generated, then the
-# ATE / RPE / EPEN table of the three against its ground truth.
+# The demo: simulates one indoor loop of the paper (paper-indoor-7, 16.45 m, SR4000-class
+# ToF frames with ground truth), runs vro, ekf and ekf-fr on it once each and prints their
+# EPEN / ATE / RPE table.
 #   scripts/demo.sh BUILD_DIR
 set -euo pipefail
 build=${1:-build}
 bin="$build/apps/ekfslam"
-data="$build/demo/sample"
+data="$build/demo/paper-indoor-7"
 out="$build/demo/runs"
 
-echo "== dataset =="
+echo "== simulating the loop =="
+rm -rf "$data" "$out"
+"$bin" simulate --scenario paper-indoor-7 --seed 0 --out "$data"
+echo
 "$bin" info "$data"
 echo
-rm -rf "$out"
-printf '%-8s %10s %14s %15s %8s %7s %9s\n' method "ATE [m]" "RPE [m/s]" "RPE [deg/s]" "EPEN %" resets "ms/frame"
+mkdir -p "$out"
+printf '%-8s %8s %10s %14s %15s %7s %9s\n' method "EPEN %" "ATE [m]" "RPE [m/s]" "RPE [deg/s]" resets "ms/frame"
 for method in vro ekf ekf-fr; do
-  "$bin" run "$data" --method "$method" --seed 0 --out "$out/$method" > "$out.$method.log"
+  "$bin" run "$data" --method "$method" --seed 0 --out "$out/$method" > "$out/$method.log"
   metrics=$("$bin" eval --gt "$data/groundtruth.txt" --est "$out/$method/trajectory.txt")
   # the number after "KEY:" on its line
   value() { awk -v key="$1" 'index($0, key) == 1 { split(substr($0, length(key) + 1), f, " "); print f[1]; exit }' <<< "$metrics"; }
-  resets=$(grep -o '^[0-9]* resets' "$out.$method.log" | awk '{print $1}' || true)
-  ms=$(grep -o '[0-9.]* ms/frame' "$out.$method.log" | awk '{print $1}')
-  printf '%-8s %10s %14s %15s %8s %7s %9s\n' "$method" "$(value 'ATE rmse:')" \
-    "$(value 'RPE trans rmse:')" "$(value 'RPE rot rmse:')" "$(value 'EPEN:')" "${resets:--}" "$ms"
-  rm -f "$out.$method.log"
+  resets=$(grep -o '^[0-9]* resets' "$out/$method.log" | awk '{print $1}' || true)
+  ms=$(grep -o '[0-9.]* ms/frame' "$out/$method.log" | awk '{print $1}')
+  printf '%-8s %8s %10s %14s %15s %7s %9s\n' "$method" "$(value 'EPEN:')" "$(value 'ATE rmse:')" \
+    "$(value 'RPE trans rmse:')" "$(value 'RPE rot rmse:')" "${resets:--}" "$ms"
+  rm -f "$out/$method.log"
 done
 echo
+echo "dataset (ToF folder with groundtruth.txt): $data/"
 echo "outputs (trajectory.txt, log.jsonl, summary.json per method): $out/"
