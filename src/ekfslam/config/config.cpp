@@ -5,13 +5,13 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <vector>
 
 #include "ekfslam/config/config_fields.hpp"
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/io/text_fields.hpp"
 
 namespace ekfslam::config {
 namespace {
@@ -272,13 +272,12 @@ Config parse_config(const std::string& yaml_text, const std::string& source_name
 }
 
 Config load_config(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw ConfigError("cannot read configuration file '" + path.string() + "'");
+  const std::optional<std::string> text = io::read_file_text(path);
+  if (!text) {
+    throw ConfigError("cannot read configuration file '" + path.string() +
+                      "': check that it exists and is readable");
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_config(text.str(), path.string());
+  return parse_config(*text, path.string());
 }
 
 std::string dump_config(const Config& config) {

@@ -97,12 +97,10 @@ const char* camera_yaml_keys() {
          "(radial|z)";
 }
 
-CameraYaml read_camera_yaml(const std::filesystem::path& path) {
+CameraYaml parse_camera_yaml(const std::string& text, const std::filesystem::path& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::BadFile&) {
-    throw InputError("cannot open '" + path.string() + "': check that it is a readable file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML (" +
                      e.msg + ")");
@@ -121,6 +119,14 @@ CameraYaml read_camera_yaml(const std::filesystem::path& path) {
     set_key(yaml, key, entry.second);
   }
   return yaml;
+}
+
+CameraYaml read_camera_yaml(const std::filesystem::path& path) {
+  const std::optional<std::string> text = read_file_text(path);
+  if (!text) {
+    throw InputError("cannot open '" + path.string() + "': check that it is a readable file");
+  }
+  return parse_camera_yaml(*text, path);
 }
 
 std::optional<CameraYaml> read_camera_yaml_if_present(const std::filesystem::path& path) {

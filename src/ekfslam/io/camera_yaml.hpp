@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include "ekfslam/camera/pinhole_camera.hpp"
 
@@ -32,8 +33,12 @@ struct CameraYaml {
 /// The key names camera.yaml accepts, in the order above.
 const char* camera_yaml_keys();
 
-/// Parses a camera.yaml file; throws InputError (naming the file, and the key) when it
-/// cannot be read, is not a YAML map, has an unknown key or a bad value.
+/// Parses the text of a camera.yaml; `path` names it in messages and becomes
+/// CameraYaml::path. Throws InputError (naming the file, and the key) when it is not valid
+/// YAML, not a YAML map, has an unknown key or a bad value.
+CameraYaml parse_camera_yaml(const std::string& text, const std::filesystem::path& path);
+
+/// parse_camera_yaml() of a file; throws InputError naming it when it cannot be read.
 CameraYaml read_camera_yaml(const std::filesystem::path& path);
 
 /// read_camera_yaml(path) when the file exists, std::nullopt otherwise.

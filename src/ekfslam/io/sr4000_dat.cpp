@@ -3,7 +3,6 @@
 #include <array>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -20,16 +19,6 @@ constexpr std::array<const char*, 5> kImageBlocks = {"Calibrated Distance", "Cal
 
 bool is_timestamp_block(std::string_view name) {
   return name.find("time stamp") != std::string_view::npos;
-}
-
-std::string read_whole_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw InputError("cannot open '" + file.string() + "': check that it exists and is readable");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 /// Parser state for one image block.
@@ -158,9 +147,35 @@ class DatParser {
 
 }  // namespace
 
-Sr4000Frame read_sr4000_dat(const std::filesystem::path& file, int width, int height) {
-  const std::string text = read_whole_file(file);
+Sr4000Frame parse_sr4000_dat(std::string_view text, const std::filesystem::path& file, int width,
+                             int height) {
   return DatParser(file, width, height).parse(text);
+}
+
+Sr4000Frame read_sr4000_dat(const std::filesystem::path& file, int width, int height) {
+  const std::optional<std::string> text = read_file_text(file);
+  if (!text) {
+    throw InputError("cannot open '" + file.string() + "': check that it exists and is readable");
+  }
+  return parse_sr4000_dat(*text, file, width, height);
+}
+
+std::optional<double> parse_sr4000_timestamp_ms(std::string_view tail) {
+  const std::size_t marker = tail.rfind("time stamp");
+  if (marker == std::string_view::npos) {
+    return std::nullopt;
+  }
+  const std::size_t line_end = tail.find('\n', marker);
+  if (line_end == std::string_view::npos) {
+    return std::nullopt;
+  }
+  const std::string_view rest = tail.substr(line_end + 1);
+  const auto fields = split_fields(rest.substr(0, rest.find('\n')));
+  const auto value = fields.empty() ? std::nullopt : parse_double(fields[0]);
+  if (value && std::isfinite(*value)) {
+    return value;
+  }
+  return std::nullopt;
 }
 
 std::optional<double> read_sr4000_timestamp_ms(const std::filesystem::path& file) {
@@ -171,25 +186,14 @@ std::optional<double> read_sr4000_timestamp_ms(const std::filesystem::path& file
   // The time-stamp block is the last one: one row of 176 values, a few kB at most.
   constexpr std::streamoff kTail = 16384;
   const std::streamoff size = in.tellg();
+  if (size < 0) {
+    throw InputError("cannot read '" + file.string() + "': check that it is a regular file");
+  }
   const std::streamoff start = size > kTail ? size - kTail : 0;
   in.seekg(start);
   std::string tail(static_cast<std::size_t>(size - start), '\0');
   in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
-  const std::size_t marker = tail.rfind("time stamp");
-  if (marker == std::string::npos) {
-    return std::nullopt;
-  }
-  const std::size_t line_end = tail.find('\n', marker);
-  if (line_end == std::string::npos) {
-    return std::nullopt;
-  }
-  const std::string_view rest = std::string_view(tail).substr(line_end + 1);
-  const auto fields = split_fields(rest.substr(0, rest.find('\n')));
-  const auto value = fields.empty() ? std::nullopt : parse_double(fields[0]);
-  if (value && std::isfinite(*value)) {
-    return value;
-  }
-  return std::nullopt;
+  return parse_sr4000_timestamp_ms(tail);
 }
 
 bool sr4000_pixel_valid(float x, float y, float z, float amplitude) {

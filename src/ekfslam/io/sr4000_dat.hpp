@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string_view>
 
 #include <opencv2/core/mat.hpp>
 
@@ -28,14 +29,22 @@ struct Sr4000Frame {
   std::optional<double> timestamp_ms;  ///< first value of the time-stamp block, if finite
 };
 
-/// Parses a .dat file whose blocks are `height` rows × `width` values. Throws InputError
-/// naming the file and the block (and line) for a missing block, a wrong number of rows or
-/// values, or a value that is not a number.
+/// Parses the text of a .dat frame whose blocks are `height` rows × `width` values; `file`
+/// names it in messages. Throws InputError naming the file and the block (and line) for a
+/// missing block, a wrong number of rows or values, or a value that is not a number.
+Sr4000Frame parse_sr4000_dat(std::string_view text, const std::filesystem::path& file,
+                             int width = kSr4000Width, int height = kSr4000Height);
+
+/// parse_sr4000_dat() of a file; throws InputError naming it when it cannot be opened.
 Sr4000Frame read_sr4000_dat(const std::filesystem::path& file, int width = kSr4000Width,
                             int height = kSr4000Height);
 
+/// The time stamp [ms] in the text of a .dat file's end (the last "time stamp" block's
+/// first value); std::nullopt when the block is absent or its first value is not finite.
+std::optional<double> parse_sr4000_timestamp_ms(std::string_view tail);
+
 /// Only the time stamp of a .dat file [ms], read from the end of the file without parsing
-/// the images; std::nullopt when the block is absent or its first value is not finite.
+/// the images (see parse_sr4000_timestamp_ms).
 std::optional<double> read_sr4000_timestamp_ms(const std::filesystem::path& file);
 
 /// Whether a pixel is valid: x, y, z finite, z > 0 and amplitude > 0 (the SR4000 reports

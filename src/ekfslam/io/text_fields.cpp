@@ -2,6 +2,8 @@
 
 #include <array>
 #include <charconv>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace ekfslam::io {
@@ -60,6 +62,16 @@ std::string format_double(double value) {
   std::array<char, 64> buffer{};
   const auto [ptr, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
   return ec == std::errc() ? std::string(buffer.data(), ptr) : std::string("nan");
+}
+
+std::optional<std::string> read_file_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return std::nullopt;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();  // sets text's failbit for an empty file, which is no error
+  return text.str();
 }
 
 std::string file_line(const std::filesystem::path& file, std::size_t line_number) {

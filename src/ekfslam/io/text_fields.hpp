@@ -1,7 +1,7 @@
 #pragma once
 // Small helpers shared by the text-format readers and writers of io/: splitting a line
-// into whitespace-separated fields, locale-independent number parsing and shortest
-// round-trip number formatting.
+// into whitespace-separated fields, locale-independent number parsing, shortest
+// round-trip number formatting and reading a whole file.
 
 #include <cstddef>
 #include <filesystem>
@@ -24,6 +24,9 @@ std::optional<double> parse_double(std::string_view field);
 
 /// The shortest decimal text that reads back as exactly `value` (std::to_chars).
 std::string format_double(double value);
+
+/// The whole content of a file (binary), or std::nullopt when it cannot be opened.
+std::optional<std::string> read_file_text(const std::filesystem::path& path);
 
 /// "file:line", for error messages.
 std::string file_line(const std::filesystem::path& file, std::size_t line_number);

@@ -28,11 +28,7 @@ double parse_scale(const std::vector<std::string_view>& fields, const std::files
 
 }  // namespace
 
-TofFrameList read_tof_frame_list(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) {
-    throw InputError("cannot open '" + file.string() + "': check that it exists and is readable");
-  }
+TofFrameList parse_tof_frame_list(std::istream& in, const std::filesystem::path& file) {
   TofFrameList list;
   std::string line;
   std::size_t line_number = 0;
@@ -71,6 +67,14 @@ TofFrameList read_tof_frame_list(const std::filesystem::path& file) {
     list.frames.push_back(std::move(entry));
   }
   return list;
+}
+
+TofFrameList read_tof_frame_list(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) {
+    throw InputError("cannot open '" + file.string() + "': check that it exists and is readable");
+  }
+  return parse_tof_frame_list(in, file);
 }
 
 }  // namespace ekfslam::io

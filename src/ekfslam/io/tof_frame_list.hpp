@@ -12,6 +12,7 @@
 // other comment lines and blank lines are ignored. Paths are relative to the folder.
 
 #include <filesystem>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,8 +36,12 @@ struct TofFrameList {
   std::vector<TofFrameEntry> frames;
 };
 
-/// Parses frames.txt; throws InputError naming the file and line for a malformed line or
-/// header value, and naming the file when it cannot be opened.
+/// Parses the text of frames.txt from `in`; `file` names it in messages and in
+/// TofFrameEntry::listed_in. Throws InputError naming the file and line for a malformed line
+/// or header value.
+TofFrameList parse_tof_frame_list(std::istream& in, const std::filesystem::path& file);
+
+/// parse_tof_frame_list() of a file; throws InputError naming it when it cannot be opened.
 TofFrameList read_tof_frame_list(const std::filesystem::path& file);
 
 }  // namespace ekfslam::io

@@ -14,15 +14,13 @@ namespace ekfslam::io {
 
 namespace {
 
-/// for_each_data_line() over a list file; throws InputError when it cannot be opened.
-template <typename OnLine>
-void for_each_data_line(const std::filesystem::path& file, OnLine on_line) {
+std::ifstream open_list_file(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) {
     throw InputError("cannot open list file '" + file.string() +
                      "': check that it exists and is readable");
   }
-  io::for_each_data_line(in, on_line);
+  return in;
 }
 
 double parse_timestamp(std::string_view field, const std::filesystem::path& file,
@@ -37,9 +35,9 @@ double parse_timestamp(std::string_view field, const std::filesystem::path& file
 
 }  // namespace
 
-std::vector<ListEntry> read_tum_list(const std::filesystem::path& file) {
+std::vector<ListEntry> parse_tum_list(std::istream& in, const std::filesystem::path& file) {
   std::vector<ListEntry> entries;
-  for_each_data_line(file, [&](const std::vector<std::string_view>& fields, std::size_t line) {
+  for_each_data_line(in, [&](const std::vector<std::string_view>& fields, std::size_t line) {
     if (fields.size() != 2) {
       throw InputError(file_line(file, line) + ": expected 2 fields `timestamp path`, found " +
                        std::to_string(fields.size()));
@@ -48,6 +46,11 @@ std::vector<ListEntry> read_tum_list(const std::filesystem::path& file) {
                                 file_line(file.filename(), line)});
   });
   return entries;
+}
+
+std::vector<ListEntry> read_tum_list(const std::filesystem::path& file) {
+  std::ifstream in = open_list_file(file);
+  return parse_tum_list(in, file);
 }
 
 std::vector<ImagePair> associate_by_timestamp(const std::vector<ListEntry>& colour,
@@ -86,9 +89,9 @@ std::vector<ImagePair> associate_by_timestamp(const std::vector<ListEntry>& colo
   return pairs;
 }
 
-std::vector<ImagePair> read_associations(const std::filesystem::path& file,
-                                         const std::vector<ListEntry>& colour,
-                                         const std::vector<ListEntry>& depth) {
+std::vector<ImagePair> parse_associations(std::istream& in, const std::filesystem::path& file,
+                                          const std::vector<ListEntry>& colour,
+                                          const std::vector<ListEntry>& depth) {
   std::unordered_set<std::string> colour_paths;
   std::unordered_set<std::string> depth_paths;
   for (const ListEntry& entry : colour) {
@@ -99,7 +102,7 @@ std::vector<ImagePair> read_associations(const std::filesystem::path& file,
   }
   std::vector<ImagePair> pairs;
   bool swapped = false;
-  for_each_data_line(file, [&](const std::vector<std::string_view>& fields, std::size_t line) {
+  for_each_data_line(in, [&](const std::vector<std::string_view>& fields, std::size_t line) {
     if (fields.size() != 4) {
       throw InputError(file_line(file, line) +
                        ": expected 4 fields `t_rgb rgb_path t_depth depth_path`, found " +
@@ -114,6 +117,13 @@ std::vector<ImagePair> read_associations(const std::filesystem::path& file,
     pairs.push_back(swapped ? ImagePair{second, first} : ImagePair{first, second});
   });
   return pairs;
+}
+
+std::vector<ImagePair> read_associations(const std::filesystem::path& file,
+                                         const std::vector<ListEntry>& colour,
+                                         const std::vector<ListEntry>& depth) {
+  std::ifstream in = open_list_file(file);
+  return parse_associations(in, file, colour, depth);
 }
 
 }  // namespace ekfslam::io

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,12 @@ struct ImagePair {
   ListEntry depth;
 };
 
-/// Parses a `timestamp path` list ('#' comments and blank lines skipped); throws InputError
-/// naming the file and line for a malformed line, and naming the file when it is missing.
+/// Parses a `timestamp path` list ('#' comments and blank lines skipped) from `in`; `file`
+/// names it in messages and in ListEntry::listed_in. Throws InputError naming the file and
+/// line for a malformed line.
+std::vector<ListEntry> parse_tum_list(std::istream& in, const std::filesystem::path& file);
+
+/// parse_tum_list() of a file; throws InputError naming the file when it cannot be opened.
 std::vector<ListEntry> read_tum_list(const std::filesystem::path& file);
 
 /// Pairs each colour entry with the depth entry nearest in time, within max_difference [s],
@@ -32,9 +37,15 @@ std::vector<ImagePair> associate_by_timestamp(const std::vector<ListEntry>& colo
                                               const std::vector<ListEntry>& depth,
                                               double max_difference);
 
-/// Parses associations.txt (4 fields per line). The usual column order is colour then depth;
-/// when the first line's paths appear in the lists the other way round, the columns are
-/// swapped. Throws InputError naming the file and line for a malformed line.
+/// Parses associations.txt (4 fields per line) from `in`; `file` names it in messages. The
+/// usual column order is colour then depth; when the first line's paths appear in the lists
+/// the other way round, the columns are swapped. Throws InputError naming the file and line
+/// for a malformed line.
+std::vector<ImagePair> parse_associations(std::istream& in, const std::filesystem::path& file,
+                                          const std::vector<ListEntry>& colour,
+                                          const std::vector<ListEntry>& depth);
+
+/// parse_associations() of a file; throws InputError naming the file when it cannot be opened.
 std::vector<ImagePair> read_associations(const std::filesystem::path& file,
                                          const std::vector<ListEntry>& colour,
                                          const std::vector<ListEntry>& depth);
