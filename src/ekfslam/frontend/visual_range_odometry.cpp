@@ -14,6 +14,24 @@ bool positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
 
+/// Whether `a` repeats `b` exactly: the same keypoints at the same pixels, with the same 3-D
+/// points and descriptors.
+bool same_features(const FrameFeatures& a, const FrameFeatures& b) {
+  if (a.keypoints.size() != b.keypoints.size() || a.descriptors.kind() != b.descriptors.kind() ||
+      a.descriptors.dimension() != b.descriptors.dimension() ||
+      a.descriptors.size() != b.descriptors.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.keypoints.size(); ++i) {
+    if (a.keypoints[i].pixel != b.keypoints[i].pixel ||
+        a.keypoints[i].p_cam != b.keypoints[i].p_cam ||
+        a.descriptors.distance(i, b.descriptors, i) != 0.0) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 void validate(const VroConfig& c) {
@@ -57,6 +75,8 @@ const char* to_string(VroStatus status) {
       return "degenerate";
     case VroStatus::no_covariance:
       return "no_covariance";
+    case VroStatus::frozen_frame:
+      return "frozen_frame";
   }
   return "unknown";
 }
@@ -96,13 +116,18 @@ VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSourc
   result.keypoints = current_.keypoints.size();
 
   const bool usable = current_.keypoints.size() >= config_.ransac.min_inliers;
-  // A frame without enough keypoints does not replace the reference (see the header).
-  current_is_next_ = usable || !has_previous_;
+  const bool frozen = usable && has_previous_ && same_features(current_, previous_);
+  // A frame without enough keypoints or a frozen one does not replace the reference (see
+  // the header).
+  current_is_next_ = (usable && !frozen) || !has_previous_;
   if (!has_previous_) {
     return failure(VroStatus::first_frame, result);
   }
   if (!usable) {
     return failure(VroStatus::too_few_keypoints, result);
+  }
+  if (frozen) {
+    return failure(VroStatus::frozen_frame, result);
   }
 
   // SPEC §2.3: match k−1 ↔ k.

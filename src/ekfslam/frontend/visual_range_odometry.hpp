@@ -46,6 +46,7 @@ enum class VroStatus {
   too_few_inliers,
   degenerate,     ///< RANSAC found no non-degenerate sample
   no_covariance,  ///< the bootstrap failed (degenerate inlier set)
+  frozen_frame,   ///< the frame repeats the reference frame exactly (a frozen sensor)
 };
 
 /// "ok", "first_frame", "too_few_keypoints", ...
@@ -84,8 +85,10 @@ class VisualRangeOdometry {
 
   /// Extracts the features of `frame` and estimates its pose relative to the previous
   /// frame. After a step whose frame has too few usable keypoints (a blank, saturated or
-  /// invalid frame), the previous frame stays the reference, so the next step measures the
-  /// motion across the bad frame; after any other result the frame becomes the reference.
+  /// invalid frame) or repeats the reference exactly (a frozen sensor: real frames always
+  /// differ by their noise), the previous frame stays the reference, so the next step
+  /// measures the motion across the bad frame; after any other result the frame becomes the
+  /// reference.
   VroResult process(const io::Frame& frame, core::RandomSource& rng);
 
   /// Features of the frame of the last process() call.

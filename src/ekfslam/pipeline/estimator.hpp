@@ -55,6 +55,9 @@ struct StepResult {
   std::size_t matches = 0;
   std::size_t inliers = 0;
   StageTimes ms_per_stage;
+  /// Set by run_sequence(): frames missing just before this one, judged from the gap to the
+  /// previous frame's timestamp (dropped frames); 0 for a regular gap.
+  std::size_t frames_dropped = 0;
   /// EKF methods only.
   std::optional<FilterDiagnostics> filter;
 

@@ -21,7 +21,32 @@ std::string joined(const std::vector<std::string>& names) {
   return out;
 }
 
+/// The median of the positive differences of consecutive timestamps of frames [begin, end);
+/// 0 when there is none.
+double median_frame_period(const io::Dataset& dataset, std::size_t begin, std::size_t end) {
+  std::vector<double> periods;
+  for (std::size_t i = begin + 1; i < end; ++i) {
+    const double dt = dataset.timestamp(i) - dataset.timestamp(i - 1);
+    if (dt > 0.0) {
+      periods.push_back(dt);
+    }
+  }
+  if (periods.empty()) {
+    return 0.0;
+  }
+  const auto middle = periods.begin() + static_cast<std::ptrdiff_t>(periods.size() / 2);
+  std::nth_element(periods.begin(), middle, periods.end());
+  return *middle;
+}
+
 }  // namespace
+
+std::size_t frames_dropped(double dt_s, double period_s) {
+  if (!(period_s > 0.0) || !(dt_s > 1.5 * period_s)) {
+    return 0;
+  }
+  return static_cast<std::size_t>(std::lround(dt_s / period_s)) - 1;
+}
 
 std::vector<std::string> method_names() {
   return {"vro", "ekf", "ekf-fr"};
@@ -87,16 +112,23 @@ FrameRange parse_frame_range(const std::string& text) {
   return range;
 }
 
+FrameRange clamp_frame_range(FrameRange range, std::size_t frames) {
+  range.end = std::min(range.end, frames);
+  if (range.begin >= range.end) {
+    throw ConfigError("the frame range starts at frame " + std::to_string(range.begin) +
+                      " but the dataset has " + std::to_string(frames) +
+                      " frames: start --frames below " + std::to_string(frames));
+  }
+  return range;
+}
+
 RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameRange range,
                         RunObserver& observer) {
   RunSummary summary;
   summary.method = estimator.name();
-  range.end = std::min(range.end, dataset.size());
-  if (range.begin >= range.end) {
-    throw ConfigError("the frame range starts at " + std::to_string(range.begin) +
-                      " but the dataset has " + std::to_string(dataset.size()) + " frames");
-  }
+  range = clamp_frame_range(range, dataset.size());
   summary.frames = range.end - range.begin;
+  const double period_s = median_frame_period(dataset, range.begin, range.end);
 
   double process_ms = 0.0, load_ms = 0.0;
   std::vector<std::pair<std::string, double>> stage_sums;
@@ -112,10 +144,14 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
     }
     load_ms += core::ms_since(load_start);
     const core::TimePoint process_start = core::now();
-    const StepResult step = estimator.process(*frame);
+    StepResult step = estimator.process(*frame);
     process_ms += core::ms_since(process_start);
+    if (i > range.begin) {
+      step.frames_dropped = frames_dropped(frame->timestamp - dataset.timestamp(i - 1), period_s);
+    }
     ++summary.steps;
     summary.vro_failures += step.vro_failed ? 1 : 0;
+    summary.frames_dropped += step.frames_dropped;
     if (step.filter) {
       ++summary.filter_steps;
       summary.resets += step.filter->reset ? 1 : 0;

@@ -37,6 +37,10 @@ struct FrameRange {
 /// Parses "A:B", "A:" or ":B" (frame indices, B exclusive); throws ConfigError otherwise.
 FrameRange parse_frame_range(const std::string& text);
 
+/// `range` with its end clamped to a dataset of `frames` frames; throws ConfigError naming
+/// the first valid start when the range starts at or after the end.
+FrameRange clamp_frame_range(FrameRange range, std::size_t frames);
+
 /// Told about every frame of a run, in order.
 class RunObserver {
  public:
@@ -53,6 +57,7 @@ struct RunSummary {
   std::size_t steps = 0;         ///< frames processed (with a pose)
   std::size_t frame_errors = 0;  ///< frames that failed to load
   std::size_t vro_failures = 0;
+  std::size_t frames_dropped = 0;  ///< sum of StepResult::frames_dropped
   double ms_per_frame = 0.0;       ///< mean time of Estimator::process
   double load_ms_per_frame = 0.0;  ///< mean time to read a frame from disk
   StageTimes ms_per_stage;         ///< mean per stage
@@ -63,7 +68,13 @@ struct RunSummary {
   double mean_map_size = 0.0;
 };
 
-/// Runs `estimator` over the frames of `range`, telling `observer` about each.
+/// The frames missing between two frames `dt_s` apart when the sensor's frame period is
+/// `period_s`: 0 up to 1.5 periods, else round(dt / period) − 1 (0 when period_s ≤ 0).
+std::size_t frames_dropped(double dt_s, double period_s);
+
+/// Runs `estimator` over the frames of `range`, telling `observer` about each. The frame
+/// period that frames_dropped() judges gaps by is the median timestamp difference of the
+/// range.
 RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameRange range,
                         RunObserver& observer);
 

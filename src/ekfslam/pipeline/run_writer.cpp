@@ -30,6 +30,7 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
   j["inliers"] = step.inliers;
   j["vro_status"] = step.vro_status;
   j["vro_failed"] = step.vro_failed;
+  j["frames_dropped"] = step.frames_dropped;
   j["ms_per_stage"] = stage_times_to_json(step.ms_per_stage);
   j["ms_total"] = step.total_ms();
   if (is_finite(step.T_world_cam)) {
@@ -74,6 +75,7 @@ nlohmann::json summary_to_json(const RunSummary& s, const nlohmann::json& extra)
   j["steps"] = s.steps;
   j["frame_errors"] = s.frame_errors;
   j["vro_failures"] = s.vro_failures;
+  j["frames_dropped"] = s.frames_dropped;
   j["ms_per_frame"] = s.ms_per_frame;
   j["load_ms_per_frame"] = s.load_ms_per_frame;
   j["ms_per_stage"] = stage_times_to_json(s.ms_per_stage);
