@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(EKFSLAM_BUILD_TESTS "Build the unit tests" ON)
+option(EKFSLAM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks (bench/)" ON)
 set(EKFSLAM_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data"
     CACHE PATH "Recorded sequences read by tests and benchmarks (read in place, never copied)")
 
@@ -22,9 +23,11 @@ find_package(Boost 1.74 REQUIRED)
 find_package(embree 3 REQUIRED)
 
 include(cmake/EkfslamTargets.cmake)
+include(cmake/EkfslamSanitizers.cmake)
 
 add_subdirectory(src/ekfslam)
 add_subdirectory(apps)
+add_subdirectory(fuzz)
 
 if(EKFSLAM_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -32,4 +35,6 @@ if(EKFSLAM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-add_subdirectory(bench)
+if(EKFSLAM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

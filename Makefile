@@ -5,8 +5,15 @@
 BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
+ASAN_BUILD_DIR ?= build-asan
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test demo bench format clean
+# A sanitizer finding exits with 86, so that no test mistakes it for an expected exit code.
+SANITIZER_ENV = ASAN_OPTIONS=exitcode=86:detect_leaks=1:check_initialization_order=1:strict_init_order=1 \
+                UBSAN_OPTIONS=exitcode=86:print_stacktrace=1
+
+.PHONY: all deps configure build test test-asan fuzz demo bench format clean
 
 all: build
 
@@ -22,6 +29,19 @@ build: configure
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
+# Every test under AddressSanitizer + UndefinedBehaviorSanitizer, in its own build folder:
+# -O1 with assertions on (Eigen's bounds checks included), without the benchmarks.
+test-asan: deps
+	@cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+	  -DEKFSLAM_SANITIZE=ON -DEKFSLAM_BUILD_BENCH=OFF --log-level=WARNING $(CMAKE_FLAGS)
+	@cmake --build $(ASAN_BUILD_DIR) -j$(JOBS)
+	@cd $(ASAN_BUILD_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS)
+
+# The libFuzzer parser targets (clang), each run FUZZ_SECONDS from its corpus in fuzz/corpus/.
+fuzz:
+	@scripts/install-deps.sh fuzz
+	@scripts/fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS)
+
 demo: build
 	@scripts/demo.sh $(BUILD_DIR)
 
@@ -33,4 +53,4 @@ format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	@rm -rf $(BUILD_DIR)
+	@rm -rf $(BUILD_DIR) $(ASAN_BUILD_DIR) $(FUZZ_BUILD_DIR)

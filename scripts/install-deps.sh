@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ekfslam needs. A quick no-op when all are present;
 # runs `apt-get update` once, only when something is missing.
-#   scripts/install-deps.sh            build + test dependencies
+#   scripts/install-deps.sh            build + test dependencies (gcc's ASan/UBSan included)
+#   scripts/install-deps.sh fuzz       the same plus clang and its libFuzzer (make fuzz)
 set -euo pipefail
 
 packages=(
@@ -11,6 +12,9 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+if [ "${1:-}" = "fuzz" ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,4 @@
+fx: .nan
+fy: 1
+cx: 0
+cy: 0

@@ -1,0 +1,2 @@
+point_noise:
+  pixel_sigma_px: .inf

@@ -1,0 +1,2 @@
+matching:
+  mutual_check: maybe

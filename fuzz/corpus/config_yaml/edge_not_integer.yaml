@@ -1,0 +1,2 @@
+ransac:
+  min_inliers: 8.5

@@ -1,0 +1,2 @@
+dataset:
+  scale: 3

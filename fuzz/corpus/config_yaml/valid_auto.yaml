@@ -1,0 +1,3 @@
+dataset:
+  depth_scale: auto
+  format: auto
