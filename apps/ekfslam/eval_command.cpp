@@ -1,17 +1,21 @@
-// `ekfslam eval --gt GT.txt --est EST.txt [--json] [--max-dt S]`: ATE, RPE and EPEN of an
-// estimated trajectory against ground truth (SPEC §9, docs/metrics.md). Without --gt, the
-// loop-closure EPEN of the estimate alone (the paper's definition).
+// `ekfslam eval --gt GT --est EST.txt [--json] [--max-dt S]`: ATE, RPE and EPEN of an
+// estimated trajectory against ground truth (SPEC §9, docs/metrics.md); GT is a TUM file or
+// a dataset folder with ground truth. Without --gt, the loop-closure EPEN of the estimate
+// alone (the paper's definition).
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.hpp"
+#include "ekfslam/core/error.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
+#include "ekfslam/io/dataset.hpp"
 #include "ekfslam/io/trajectory.hpp"
 
 namespace ekfslam::app {
@@ -77,6 +81,21 @@ void print_metrics(const eval::TrajectoryMetrics& m) {
   print_loop(m.loop_closure_error_m, m.est_path_length_m, m.loop_epen_pct);
 }
 
+/// The ground truth of --gt: a TUM trajectory file, or the ground truth of a dataset folder.
+io::Trajectory read_ground_truth(const std::string& gt) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(gt, ec)) {
+    return io::read_tum_trajectory(gt);
+  }
+  const auto dataset = io::open_dataset(gt);
+  if (!dataset->ground_truth()) {
+    throw InputError("dataset '" + gt + "' (" + io::to_string(dataset->format()) +
+                     ") has no ground truth (no groundtruth.txt): give --gt a TUM trajectory "
+                     "file, or leave --gt out for the loop EPEN of the estimate alone");
+  }
+  return *dataset->ground_truth();
+}
+
 int run_eval(const EvalCommandOptions& opt) {
   const io::Trajectory est = io::read_tum_trajectory(opt.est_file);
   if (opt.gt_file.empty()) {
@@ -92,7 +111,7 @@ int run_eval(const EvalCommandOptions& opt) {
     return 0;
   }
 
-  const io::Trajectory gt = io::read_tum_trajectory(opt.gt_file);
+  const io::Trajectory gt = read_ground_truth(opt.gt_file);
   eval::EvalOptions options;
   options.max_dt_s = opt.max_dt_s;
   const eval::TrajectoryMetrics m = eval::evaluate_trajectory(gt, est, options);
@@ -117,8 +136,9 @@ Subcommand add_eval_command(CLI::App& app) {
       "eval",
       "Trajectory metrics of an estimate: ATE, RPE and EPEN against ground truth (TUM "
       "trajectories), or the loop-closure EPEN of the estimate alone without --gt");
-  cmd->add_option("--gt", opt->gt_file, "Ground-truth trajectory (TUM format)")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--gt", opt->gt_file,
+                  "Ground-truth trajectory (TUM format), or a dataset folder with ground truth")
+      ->check(CLI::ExistingPath);
   cmd->add_option("--est", opt->est_file, "Estimated trajectory (TUM format)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -77,12 +77,12 @@ int run_run(const RunOptions& opt) {
     range = pipeline::parse_frame_range(opt.frames);
   }
   const auto dataset = io::open_dataset(opt.dataset, cfg.dataset);
-  const std::size_t end = std::min(range.end, dataset->size());
+  range = pipeline::clamp_frame_range(range, dataset->size());  // before --out is created
   const core::Pose T0 = pipeline::initial_pose(*dataset, range.begin, cfg.method.pipeline);
   const auto estimator = pipeline::make_estimator(opt.method, cfg.method, T0, opt.seed);
 
   pipeline::RunWriter writer(opt.out);
-  RunProgress progress(writer, range.begin, end > range.begin ? end - range.begin : 0);
+  RunProgress progress(writer, range.begin, range.end - range.begin);
   const pipeline::RunSummary summary =
       pipeline::run_sequence(*dataset, *estimator, range, progress);
   progress.done();

@@ -1,14 +1,12 @@
 // The command line as a user meets it: exit codes and messages of the `ekfslam` binary.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <string>
 
+#include "cli_runner.hpp"
 #include "ekfslam/io/tof_folder_writer.hpp"
 #include "support/test_data.hpp"
 #include "support/wall_dataset.hpp"
@@ -16,30 +14,11 @@
 namespace ekfslam {
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = test::CliResult;
+using test::contains;
 
 Result run(const std::string& args) {
-  const std::string command = std::string(EKFSLAM_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) {
-    return r;
-  }
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
-    r.output.append(buffer.data(), n);
-  }
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
+  return test::run_cli(args);
 }
 
 TEST(Cli, HelpListsTheSubcommands) {
