@@ -1,9 +1,11 @@
 # One static library per module; dependencies point one way:
-# core -> camera -> io -> (frontend, filter, pipeline, sim, eval, viz) -> config -> apps
+# core -> camera -> io -> (frontend -> baseline, filter, eval, sim) -> pipeline -> config
+#   -> benchmark -> apps
 add_subdirectory(core)
 add_subdirectory(camera)
 add_subdirectory(io)
 add_subdirectory(frontend)
+add_subdirectory(baseline)
 add_subdirectory(filter)
 add_subdirectory(eval)
 add_subdirectory(pipeline)

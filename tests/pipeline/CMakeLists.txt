@@ -1,2 +1,3 @@
 ekfslam_add_test(test_pipeline SOURCES test_run_sequence.cpp test_ekf_slam.cpp
-  DEPS ekfslam::pipeline ekfslam::sim)
+  test_baseline_estimator.cpp
+  DEPS ekfslam::pipeline ekfslam::eval ekfslam::sim)

@@ -120,6 +120,14 @@ void visit_fields(Visitor& v, Config& c) {
     v.integer("target_features", mm.target_features, std::size_t{1}, std::size_t{5000});
   });
 
+  baseline::BaselineConfig& bl = c.method.baseline;
+  v.section("baseline", [&] {
+    v.number("max_depth_m", bl.max_depth_m, 1e-3, 1000.0);
+    v.number("max_depth_difference_m", bl.max_depth_difference_m, 1e-6, 100.0);
+    v.number("max_translation_m", bl.max_translation_m, 1e-6, 100.0);
+    v.number("max_rotation_deg", bl.max_rotation_deg, 1e-6, 180.0);
+  });
+
   pipeline::PipelineConfig& p = c.method.pipeline;
   v.section("pipeline", [&] {
     v.number("mounting_tilt_deg", p.mounting_tilt_deg, -90.0, 90.0);

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/frontend/usable_pixels.hpp"
 
 namespace ekfslam::frontend {
 
@@ -20,6 +21,10 @@ namespace {
 constexpr int kOrbDefaultFeatures = 500;
 constexpr std::size_t kSiftDimension = 128;  // floats
 constexpr std::size_t kOrbDimension = 32;    // bytes
+
+std::string type_name(const cv::Mat& m) {
+  return cv::typeToString(m.type());
+}
 
 void validate(const IntensityMapping& m) {
   require_config(
@@ -110,75 +115,6 @@ cv::Mat stretch_16u(const cv::Mat& intensity, const IntensityMapping& mapping) {
   return out;
 }
 
-std::string type_name(const cv::Mat& m) {
-  return cv::typeToString(m.type());
-}
-
-/// Malformed frames are input errors (the reader's contract was broken), not run-time
-/// outcomes.
-void validate_frame(const io::Frame& frame) {
-  const cv::Mat& intensity = frame.intensity;
-  if (intensity.empty()) {
-    throw InputError("FeatureExtractor: frame has no intensity image");
-  }
-  if (intensity.type() != CV_8UC1 && intensity.type() != CV_16UC1) {
-    throw InputError("FeatureExtractor: intensity must be CV_8UC1 or CV_16UC1, not " +
-                     type_name(intensity));
-  }
-  auto check = [&](const cv::Mat& m, int type, const char* name, bool optional) {
-    if (optional && m.empty()) {
-      return;
-    }
-    if (m.type() != type || m.size() != intensity.size()) {
-      throw InputError(std::string("FeatureExtractor: ") + name + " must be " +
-                       cv::typeToString(type) + " of " + std::to_string(intensity.cols) + "x" +
-                       std::to_string(intensity.rows) + ", got " + type_name(m) + " of " +
-                       std::to_string(m.cols) + "x" + std::to_string(m.rows));
-    }
-  };
-  check(frame.range, CV_32FC1, "range", false);
-  check(frame.confidence, CV_32FC1, "confidence", true);
-  check(frame.points, CV_32FC3, "points", true);
-}
-
-/// Largest finite confidence of the image (0 when there is none).
-float max_confidence(const cv::Mat& confidence) {
-  float best = 0.0f;
-  for (int r = 0; r < confidence.rows; ++r) {
-    const auto* row = confidence.ptr<float>(r);
-    for (int c = 0; c < confidence.cols; ++c) {
-      if (std::isfinite(row[c]) && row[c] > best) {
-        best = row[c];
-      }
-    }
-  }
-  return best;
-}
-
-bool valid_sensor_point(const cv::Vec3f& p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && p[2] > 0.0f;
-}
-
-/// 255 where a keypoint would be kept (valid range, valid sensor point, confidence at or
-/// above the threshold), 0 elsewhere.
-cv::Mat usable_pixel_mask(const io::Frame& frame, bool has_confidence, float confidence_threshold) {
-  cv::Mat mask(frame.range.size(), CV_8UC1);
-  const bool has_points = !frame.points.empty();
-  for (int r = 0; r < mask.rows; ++r) {
-    const auto* range = frame.range.ptr<float>(r);
-    const auto* confidence = has_confidence ? frame.confidence.ptr<float>(r) : nullptr;
-    const auto* points = has_points ? frame.points.ptr<cv::Vec3f>(r) : nullptr;
-    auto* out = mask.ptr<std::uint8_t>(r);
-    for (int c = 0; c < mask.cols; ++c) {
-      const bool usable = std::isfinite(range[c]) && range[c] > 0.0f &&
-                          (!points || valid_sensor_point(points[c])) &&
-                          (!confidence || confidence[c] >= confidence_threshold);
-      out[c] = usable ? 255 : 0;
-    }
-  }
-  return mask;
-}
-
 }  // namespace
 
 cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapping) {
@@ -227,19 +163,16 @@ FeatureExtractor::FeatureExtractor(FeatureExtractor&&) noexcept = default;
 FeatureExtractor& FeatureExtractor::operator=(FeatureExtractor&&) noexcept = default;
 
 FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
-  validate_frame(frame);
+  validate_frame(frame, "FeatureExtractor");
   FrameFeatures out;
   out.descriptors = Descriptors(detector_->kind, detector_->dimension);
 
   const cv::Mat image = to_detector_image(frame.intensity, config_.intensity);
   const bool has_confidence = !frame.confidence.empty();
-  const float confidence_threshold =
-      has_confidence
-          ? static_cast<float>(config_.min_confidence_ratio) * max_confidence(frame.confidence)
-          : 0.0f;
+  const float threshold = confidence_threshold(frame, config_.min_confidence_ratio);
   cv::Mat mask;
   if (config_.mask_unusable_pixels) {
-    mask = usable_pixel_mask(frame, has_confidence, confidence_threshold);
+    mask = usable_pixel_mask(frame, threshold);
   }
   std::vector<cv::KeyPoint> cv_keypoints;
   cv::Mat cv_descriptors;
@@ -295,7 +228,7 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
       ++out.dropped_invalid_range;
       continue;
     }
-    if (has_confidence && !(frame.confidence.at<float>(v, u) >= confidence_threshold)) {
+    if (has_confidence && !(frame.confidence.at<float>(v, u) >= threshold)) {
       ++out.dropped_low_confidence;  // SPEC §2.2; NaN confidence counts as low
       continue;
     }

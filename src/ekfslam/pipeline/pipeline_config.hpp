@@ -1,6 +1,7 @@
 #pragma once
 // Configuration of the estimators as a whole.
 
+#include "ekfslam/baseline/rgbd_odometry.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 
@@ -19,6 +20,7 @@ struct PipelineConfig {
 struct MethodConfig {
   frontend::VroConfig vro;
   EkfSlamConfig ekf;
+  baseline::BaselineConfig baseline;
   PipelineConfig pipeline;
 };
 

@@ -7,6 +7,7 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/pipeline/baseline_estimator.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 #include "ekfslam/pipeline/vro_estimator.hpp"
 
@@ -24,7 +25,21 @@ std::string joined(const std::vector<std::string>& names) {
 }  // namespace
 
 std::vector<std::string> method_names() {
-  return {"vro", "ekf", "ekf-fr"};
+  std::vector<std::string> names = {"vro", "ekf", "ekf-fr"};
+  for (const std::string& baseline : baseline::baseline_method_names()) {
+    names.push_back(baseline);
+  }
+  return names;
+}
+
+bool method_uses_seed(const std::string& method) {
+  if (method == "vro" || method == "ekf" || method == "ekf-fr") {
+    return true;
+  }
+  if (baseline::parse_baseline_method(method)) {
+    return false;
+  }
+  throw ConfigError("unknown method '" + method + "' (known: " + joined(method_names()) + ")");
 }
 
 std::unique_ptr<Estimator> make_estimator(const std::string& method, const MethodConfig& config,
@@ -35,6 +50,12 @@ std::unique_ptr<Estimator> make_estimator(const std::string& method, const Metho
   if (method == "ekf" || method == "ekf-fr") {
     return std::make_unique<EkfSlamEstimator>(config.vro, config.ekf, T_world_cam0, seed,
                                               method == "ekf-fr");
+  }
+  if (const auto kind = baseline::parse_baseline_method(method)) {
+    const frontend::FeatureConfig& features = config.vro.features;
+    return std::make_unique<BaselineEstimator>(
+        *kind, config.baseline,
+        baseline::BaselineInput{features.intensity, features.min_confidence_ratio}, T_world_cam0);
   }
   throw ConfigError("unknown method '" + method + "' (known: " + joined(method_names()) + ")");
 }

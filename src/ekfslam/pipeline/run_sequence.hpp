@@ -14,8 +14,12 @@
 
 namespace ekfslam::pipeline {
 
-/// The methods `ekfslam run --method` accepts.
+/// The methods `ekfslam run --method` accepts: vro, ekf, ekf-fr, then the OpenCV baselines.
 std::vector<std::string> method_names();
+
+/// Whether a method draws random numbers (vro, ekf, ekf-fr: its runs differ by seed) or is
+/// deterministic (the baselines ignore the seed). Throws ConfigError for an unknown method.
+bool method_uses_seed(const std::string& method);
 
 /// Builds the estimator of `method`; throws ConfigError naming the known methods for an
 /// unknown one, and for an invalid configuration.

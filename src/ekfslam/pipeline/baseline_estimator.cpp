@@ -1,0 +1,23 @@
+#include "ekfslam/pipeline/baseline_estimator.hpp"
+
+namespace ekfslam::pipeline {
+
+BaselineEstimator::BaselineEstimator(baseline::RgbdOdometryKind kind,
+                                     const baseline::BaselineConfig& config,
+                                     const baseline::BaselineInput& input,
+                                     const core::Pose& T_world_cam0)
+    : odometry_(kind, config, input), T_world_cam_(T_world_cam0) {}
+
+StepResult BaselineEstimator::process(const io::Frame& frame) {
+  const baseline::RgbdOdometryStep odometry = odometry_.process(frame);
+  T_world_cam_ = core::compose(T_world_cam_, odometry.T_prev_cur);
+  StepResult step;
+  step.timestamp = frame.timestamp;
+  step.T_world_cam = T_world_cam_;
+  step.vro_failed = odometry.status == baseline::RgbdOdometryStatus::failed;
+  step.vro_status = baseline::to_string(odometry.status);
+  step.ms_per_stage = {{"convert", odometry.convert_ms}, {"odometry", odometry.odometry_ms}};
+  return step;
+}
+
+}  // namespace ekfslam::pipeline
