@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   const std::vector<ekfslam::app::Subcommand> commands = {
       ekfslam::app::add_info_command(app),     ekfslam::app::add_run_command(app),
       ekfslam::app::add_eval_command(app),     ekfslam::app::add_config_command(app),
-      ekfslam::app::add_simulate_command(app),
+      ekfslam::app::add_simulate_command(app), ekfslam::app::add_benchmark_command(app),
   };
 
   // CLI11 would only say "A subcommand is required" for a misspelt one: name it.

@@ -49,6 +49,8 @@ TEST(Cli, HelpListsTheSubcommands) {
   EXPECT_TRUE(contains(r.output, "config")) << r.output;
   EXPECT_EQ(run("info --help").exit_code, 0);
   EXPECT_EQ(run("config --help").exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "benchmark")) << r.output;
+  EXPECT_EQ(run("benchmark --help").exit_code, 0);
 }
 
 TEST(Cli, NoOrUnknownSubcommandIsAnError) {
@@ -171,6 +173,62 @@ TEST(Cli, RunAndEvalMistakesAreNamed) {
                            (data / "groundtruth.txt").string());
   EXPECT_NE(no_gt.exit_code, 0);
   EXPECT_TRUE(contains(no_gt.output, "missing.txt")) << no_gt.output;
+}
+
+TEST(Cli, RunAcceptsTheBaselines) {
+  test::ScratchDir dir("cli_run_baseline");
+  const auto data = dir.path() / "wall";
+  test::write_wall_dataset(data, 4);
+  const auto out = dir.path() / "out";
+  const Result r = run("run " + data.string() + " --method cv-rgbd-icp --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "cv-rgbd-icp: 4 frames")) << r.output;
+  std::ifstream log(out / "log.jsonl");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(text, "\"odometry\"")) << text;
+}
+
+TEST(Cli, BenchmarkWritesItsTablesAndPrintsTheWallTime) {
+  test::ScratchDir dir("cli_benchmark");
+  test::write_wall_dataset(dir.path() / "data" / "wall", 4);
+  const auto out = dir.path() / "out";
+  const Result r = run("benchmark --suite real --data " + (dir.path() / "data").string() +
+                       " --methods vro,cv-icp --runs 2 --jobs 2 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "[3/3]")) << r.output;
+  EXPECT_TRUE(contains(r.output, "| wall | vro | 2 |")) << r.output;
+  EXPECT_TRUE(contains(r.output, "| wall | cv-icp | 1 |")) << r.output;
+  EXPECT_TRUE(contains(r.output, "wall time")) << r.output;
+  for (const char* file : {"table.md", "table.csv", "results.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / "runs" / "wall" / "vro-seed1" / "trajectory.txt"));
+}
+
+TEST(Cli, BenchmarkMistakesAreNamed) {
+  test::ScratchDir dir("cli_benchmark_bad");
+  test::write_wall_dataset(dir.path() / "data" / "wall", 3);
+  const std::string data = " --data " + (dir.path() / "data").string();
+  const std::string out = " --out " + (dir.path() / "out").string();
+  const Result suite = run("benchmark --suite paper-table9" + data + out);
+  EXPECT_NE(suite.exit_code, 0);
+  EXPECT_TRUE(contains(suite.output, "--suite")) << suite.output;
+  EXPECT_TRUE(contains(suite.output, "real")) << suite.output;
+  const Result method = run("benchmark --suite real --methods vro,slam9000" + data + out);
+  EXPECT_EQ(method.exit_code, 1) << method.output;
+  EXPECT_TRUE(contains(method.output, "'slam9000'")) << method.output;
+  EXPECT_TRUE(contains(method.output, "cv-rgbd")) << method.output;  // names the known ones
+  const Result no_data = run("benchmark --suite real" + out);
+  EXPECT_EQ(no_data.exit_code, 1) << no_data.output;
+  EXPECT_TRUE(contains(no_data.output, "--data")) << no_data.output;
+  const Result empty =
+      run("benchmark --data " + (dir.path() / "data" / "wall" / "range").string() + out);
+  EXPECT_EQ(empty.exit_code, 1) << empty.output;
+  EXPECT_TRUE(contains(empty.output, "no dataset found")) << empty.output;
+  const Result runs = run("benchmark --runs 0" + data + out);
+  EXPECT_NE(runs.exit_code, 0);
+  EXPECT_TRUE(contains(runs.output, "--runs")) << runs.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "table.md"));
 }
 
 TEST(Cli, ConfigDumpReadsBackAndBadKeysAreNamed) {

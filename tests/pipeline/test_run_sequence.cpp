@@ -103,6 +103,8 @@ TEST_F(RunOnWall, WritesEveryFileWithOnePosePerFrame) {
   EXPECT_EQ(s.steps, 8u);
   EXPECT_EQ(s.vro_failures, 0u);
   EXPECT_GT(s.fps, 0.0);
+  EXPECT_GT(s.cpu_ms_per_frame, 0.0);
+  EXPECT_LE(s.cpu_ms_per_frame, s.ms_per_frame * 1.01);  // one thread
   ASSERT_EQ(s.ms_per_stage.size(), 4u);
   EXPECT_EQ(s.ms_per_stage[0].first, "features");
 

@@ -1,5 +1,8 @@
 #pragma once
-// Milliseconds of wall time, for the per-stage timings in the run log.
+// Milliseconds of wall time, for the per-stage timings in the run log, and of the calling
+// thread's CPU time, for timings that other processes on the same cores do not inflate.
+
+#include <time.h>
 
 #include <chrono>
 
@@ -14,6 +17,14 @@ inline TimePoint now() {
 /// Milliseconds from `start` to now.
 inline double ms_since(TimePoint start) {
   return std::chrono::duration<double, std::milli>(now() - start).count();
+}
+
+/// CPU time the calling thread has used so far [ms] (CLOCK_THREAD_CPUTIME_ID). Differences
+/// of it measure work done on this thread only: with OpenCV on one thread, a whole step.
+inline double thread_cpu_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 }  // namespace ekfslam::core

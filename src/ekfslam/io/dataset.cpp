@@ -20,7 +20,9 @@ std::string known_formats_text() {
          "sr4000 (*.dat files)";
 }
 
-std::optional<DatasetFormat> detect_format(const fs::path& root) {
+}  // namespace
+
+std::optional<DatasetFormat> detect_dataset_format(const fs::path& root) {
   std::error_code ec;
   if (fs::is_regular_file(root / "frames.txt", ec)) {
     return DatasetFormat::tof_folder;
@@ -33,8 +35,6 @@ std::optional<DatasetFormat> detect_format(const fs::path& root) {
   }
   return std::nullopt;
 }
-
-}  // namespace
 
 std::string to_string(DatasetFormat format) {
   switch (format) {
@@ -103,7 +103,8 @@ std::unique_ptr<Dataset> open_dataset(const fs::path& path, const DatasetOptions
     throw ConfigError("depth_scale override " + std::to_string(*options.depth_scale) +
                       " must be a positive number (raw units per metre)");
   }
-  const std::optional<DatasetFormat> format = options.format ? options.format : detect_format(path);
+  const std::optional<DatasetFormat> format =
+      options.format ? options.format : detect_dataset_format(path);
   if (!format) {
     throw InputError("'" + path.string() + "' holds no dataset of a known format: expected " +
                      known_formats_text() + " (docs/formats.md)");

@@ -68,6 +68,11 @@ class Dataset {
   std::size_t cursor_ = 0;
 };
 
+/// The format of the dataset in folder `root` by the files it holds (frames.txt: tof-folder;
+/// rgb.txt and depth.txt: tum; *.dat frames: sr4000), without opening it; std::nullopt
+/// when it holds none of them.
+std::optional<DatasetFormat> detect_dataset_format(const std::filesystem::path& root);
+
 /// Detects the format of `path` (or uses options.format) and opens it.
 /// Throws InputError with a clear message for a nonexistent path, a folder of no known
 /// format, missing list files, or a missing camera model (naming the file to add).

@@ -119,7 +119,7 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
   }
   summary.frames = range.end - range.begin;
 
-  double process_ms = 0.0, load_ms = 0.0;
+  double process_ms = 0.0, process_cpu_ms = 0.0, load_ms = 0.0;
   std::vector<std::pair<std::string, double>> stage_sums;
   for (std::size_t i = range.begin; i < range.end; ++i) {
     const core::TimePoint load_start = core::now();
@@ -133,7 +133,9 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
     }
     load_ms += core::ms_since(load_start);
     const core::TimePoint process_start = core::now();
+    const double cpu_start = core::thread_cpu_ms();
     const StepResult step = estimator.process(*frame);
+    process_cpu_ms += core::thread_cpu_ms() - cpu_start;
     process_ms += core::ms_since(process_start);
     ++summary.steps;
     summary.vro_failures += step.vro_failed ? 1 : 0;
@@ -156,6 +158,7 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
   if (summary.steps > 0) {
     const double n = static_cast<double>(summary.steps);
     summary.ms_per_frame = process_ms / n;
+    summary.cpu_ms_per_frame = process_cpu_ms / n;
     summary.load_ms_per_frame = load_ms / n;
     summary.fps = summary.ms_per_frame > 0.0 ? 1000.0 / summary.ms_per_frame : 0.0;
     if (summary.filter_steps > 0) {

@@ -57,7 +57,10 @@ struct RunSummary {
   std::size_t steps = 0;         ///< frames processed (with a pose)
   std::size_t frame_errors = 0;  ///< frames that failed to load
   std::size_t vro_failures = 0;
-  double ms_per_frame = 0.0;       ///< mean time of Estimator::process
+  double ms_per_frame = 0.0;  ///< mean time of Estimator::process
+  /// Mean CPU time of the calling thread in Estimator::process: the step's compute cost
+  /// when OpenCV runs on one thread, not inflated by other processes sharing the cores.
+  double cpu_ms_per_frame = 0.0;
   double load_ms_per_frame = 0.0;  ///< mean time to read a frame from disk
   StageTimes ms_per_stage;         ///< mean per stage
   double fps = 0.0;                ///< 1000 / ms_per_frame

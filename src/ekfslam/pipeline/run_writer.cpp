@@ -75,6 +75,7 @@ nlohmann::json summary_to_json(const RunSummary& s, const nlohmann::json& extra)
   j["frame_errors"] = s.frame_errors;
   j["vro_failures"] = s.vro_failures;
   j["ms_per_frame"] = s.ms_per_frame;
+  j["cpu_ms_per_frame"] = s.cpu_ms_per_frame;
   j["load_ms_per_frame"] = s.load_ms_per_frame;
   j["ms_per_stage"] = stage_times_to_json(s.ms_per_stage);
   j["fps"] = s.fps;

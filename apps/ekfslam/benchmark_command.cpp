@@ -1,0 +1,107 @@
+// `ekfslam benchmark --suite real --data DIR [--methods LIST] [--runs N] [--jobs J] --out DIR`:
+// runs every method on every sequence found under DIR and writes table.md, table.csv and
+// results.json (src/ekfslam/benchmark/).
+
+#include <opencv2/core/utility.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "ekfslam/benchmark/suite.hpp"
+#include "ekfslam/benchmark/tables.hpp"
+#include "ekfslam/config/config.hpp"
+
+namespace ekfslam::app {
+namespace {
+
+struct BenchmarkOptions {
+  std::string suite = "real";
+  std::string data;
+  std::vector<std::string> methods;
+  std::size_t runs = 3;
+  std::size_t jobs = 2;
+  std::string config_file;
+  std::string out;
+};
+
+void print_job(const benchmark::Sequence& sequence, const benchmark::JobResult& r,
+               std::size_t finished, std::size_t total) {
+  const std::string seed = r.job.seed ? " seed " + std::to_string(*r.job.seed) : "";
+  std::printf("[%zu/%zu] %s %s%s: ", finished, total, sequence.name.c_str(), r.job.method.c_str(),
+              seed.c_str());
+  if (!r.ok()) {
+    std::printf("failed: %s\n", r.error.c_str());
+  } else {
+    if (r.metrics) {
+      std::printf("ATE %.4f m, ", r.metrics->ate_rmse_m);
+    }
+    std::printf("%.1f ms/frame (%.1f ms CPU), %zu failures (%.1f s)\n", r.summary.ms_per_frame,
+                r.summary.cpu_ms_per_frame, r.summary.vro_failures, r.wall_s);
+  }
+  std::fflush(stdout);
+}
+
+int run_benchmark(const BenchmarkOptions& opt) {
+  // One OpenCV thread per estimator, so that ms/frame compare across methods; --jobs runs
+  // independent jobs side by side instead.
+  cv::setNumThreads(1);
+  benchmark::SuiteOptions options;
+  options.data_dir = opt.data;
+  options.methods = opt.methods;
+  options.runs = opt.runs;
+  options.parallel_jobs = opt.jobs;
+  options.out_dir = opt.out;
+  if (!opt.config_file.empty()) {
+    options.config = config::load_config(opt.config_file);
+  }
+  const benchmark::SuiteReport report = benchmark::run_suite(opt.suite, options, print_job);
+  std::printf("\n%s", benchmark::markdown_table(report).c_str());
+  std::printf("\nwall time %.1f s (%zu jobs on %zu workers)\n", report.wall_s, report.jobs.size(),
+              report.options.parallel_jobs);
+  for (const auto& file : report.files) {
+    std::printf("wrote %s\n", file.string().c_str());
+  }
+  if (report.failed_jobs() > 0) {
+    std::fprintf(stderr, "ekfslam: error: %zu of %zu runs failed (see %s)\n", report.failed_jobs(),
+                 report.jobs.size(), report.files.front().string().c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_benchmark_command(CLI::App& app) {
+  auto opt = std::make_shared<BenchmarkOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "benchmark",
+      "Run methods over a suite of sequences; write table.md, table.csv and results.json");
+  cmd->add_option("--suite", opt->suite,
+                  "Suite: real = every dataset found under --data, every method")
+      ->check(CLI::IsMember(benchmark::suite_names()))
+      ->capture_default_str();
+  cmd->add_option("--data", opt->data, "Folder searched for datasets (suite real)");
+  cmd->add_option("--methods", opt->methods,
+                  "Comma-separated methods (default: all of vro, ekf, ekf-fr, cv-rgbd, cv-icp, "
+                  "cv-rgbd-icp, cv-fast-icp)")
+      ->delimiter(',');
+  cmd->add_option("--runs", opt->runs,
+                  "Runs (seeds 0..N-1) of each method with randomness; baselines run once")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--jobs", opt->jobs,
+                  "Jobs run in parallel, each on one thread (ms/frame stay comparable)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--config", opt->config_file,
+                  "YAML configuration for every method (see config --dump)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", opt->out, "Output folder: the tables, and runs/ with every run")
+      ->required();
+  return {cmd, [opt] { return run_benchmark(*opt); }};
+}
+
+}  // namespace ekfslam::app

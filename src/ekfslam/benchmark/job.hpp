@@ -1,0 +1,44 @@
+#pragma once
+// A benchmark is a list of jobs (sequence × method × seed), each run on its own into one
+// result record.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ekfslam/eval/trajectory_metrics.hpp"
+#include "ekfslam/pipeline/run_sequence.hpp"
+
+namespace ekfslam::benchmark {
+
+struct Job {
+  std::size_t sequence = 0;  ///< index into the benchmark's sequences
+  std::string method;
+  /// The seed of a method with randomness; std::nullopt for a deterministic one.
+  std::optional<std::uint64_t> seed;
+};
+
+/// For each sequence, each method: seeds 0 … runs−1 when the method uses a seed, else one
+/// job. Throws ConfigError for an unknown method or runs = 0.
+std::vector<Job> plan_jobs(std::size_t sequences, const std::vector<std::string>& methods,
+                           std::size_t runs);
+
+struct JobResult {
+  Job job;
+  /// Why the job produced no result (an exception's message); empty when it ran.
+  std::string error;
+  pipeline::RunSummary summary;
+  /// Against the sequence's ground truth, when it has one.
+  std::optional<eval::TrajectoryMetrics> metrics;
+  /// The estimate alone: |last − first| and its own length.
+  eval::LoopMetrics loop;
+  double wall_s = 0.0;            ///< the job's whole time: loading, running, evaluating, writing
+  std::filesystem::path run_dir;  ///< trajectory.txt, log.jsonl, summary.json
+
+  bool ok() const { return error.empty(); }
+};
+
+}  // namespace ekfslam::benchmark

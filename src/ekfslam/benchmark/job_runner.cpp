@@ -1,0 +1,115 @@
+#include "ekfslam/benchmark/job_runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/pipeline/run_writer.hpp"
+
+namespace ekfslam::benchmark {
+
+namespace fs = std::filesystem;
+
+std::vector<Job> plan_jobs(std::size_t sequences, const std::vector<std::string>& methods,
+                           std::size_t runs) {
+  require_config(runs >= 1, "benchmark runs", ">= 1", static_cast<double>(runs));
+  std::vector<bool> seeded;
+  for (const std::string& method : methods) {
+    seeded.push_back(pipeline::method_uses_seed(method));  // throws for an unknown one
+  }
+  std::vector<Job> jobs;
+  for (std::size_t s = 0; s < sequences; ++s) {
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      if (!seeded[m]) {
+        jobs.push_back({s, methods[m], std::nullopt});
+        continue;
+      }
+      for (std::uint64_t seed = 0; seed < runs; ++seed) {
+        jobs.push_back({s, methods[m], seed});
+      }
+    }
+  }
+  return jobs;
+}
+
+fs::path run_dir(const fs::path& runs_dir, const Sequence& sequence, const Job& job) {
+  const std::string leaf = job.seed ? job.method + "-seed" + std::to_string(*job.seed) : job.method;
+  return runs_dir / fs::path(sequence.name) / leaf;
+}
+
+JobResult run_job(const Sequence& sequence, const Job& job, const RunnerOptions& options) {
+  JobResult result;
+  result.job = job;
+  result.run_dir = run_dir(options.runs_dir, sequence, job);
+  const core::TimePoint start = core::now();
+  try {
+    const config::Config& cfg = options.config;
+    const auto dataset = io::open_dataset(sequence.path, cfg.dataset);
+    const pipeline::FrameRange all;
+    const core::Pose T0 = pipeline::initial_pose(*dataset, all.begin, cfg.method.pipeline);
+    const auto estimator =
+        pipeline::make_estimator(job.method, cfg.method, T0, job.seed.value_or(0));
+    pipeline::RunWriter writer(result.run_dir);
+    result.summary = pipeline::run_sequence(*dataset, *estimator, all, writer);
+    nlohmann::json extra;
+    extra["seed"] = job.seed ? nlohmann::json(*job.seed) : nlohmann::json(nullptr);
+    extra["dataset"] = dataset->root().string();
+    extra["threads"] = 1;
+    extra["config"] = config::config_to_json(cfg);
+    writer.finish(result.summary, extra);
+    if (dataset->ground_truth()) {
+      result.metrics =
+          eval::evaluate_trajectory(*dataset->ground_truth(), writer.trajectory(), options.eval);
+    }
+    result.loop = eval::evaluate_loop(writer.trajectory());
+  } catch (const std::exception& e) {
+    // A failed job must not stop the others; its message goes into the tables.
+    result.error = e.what();
+  }
+  result.wall_s = core::ms_since(start) / 1000.0;
+  return result;
+}
+
+std::vector<JobResult> run_jobs(const std::vector<Sequence>& sequences,
+                                const std::vector<Job>& jobs, const RunnerOptions& options,
+                                const JobCallback& on_finished) {
+  require_config(options.parallel_jobs >= 1, "benchmark parallel jobs", ">= 1",
+                 static_cast<double>(options.parallel_jobs));
+  for (const Job& job : jobs) {
+    if (job.sequence >= sequences.size()) {
+      throw std::out_of_range("benchmark job for sequence " + std::to_string(job.sequence) +
+                              " of " + std::to_string(sequences.size()));
+    }
+  }
+  std::vector<JobResult> results(jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::size_t finished = 0;
+  std::mutex report;
+  auto work = [&] {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+      results[i] = run_job(sequences[jobs[i].sequence], jobs[i], options);
+      const std::lock_guard<std::mutex> lock(report);
+      ++finished;
+      if (on_finished) {
+        on_finished(sequences[jobs[i].sequence], results[i], finished, jobs.size());
+      }
+    }
+  };
+  const std::size_t workers =
+      std::min(options.parallel_jobs, std::max<std::size_t>(jobs.size(), 1));
+  std::vector<std::thread> threads;
+  for (std::size_t w = 1; w < workers; ++w) {
+    threads.emplace_back(work);
+  }
+  work();  // the calling thread is a worker too
+  for (std::thread& t : threads) {
+    t.join();
+  }
+  return results;
+}
+
+}  // namespace ekfslam::benchmark

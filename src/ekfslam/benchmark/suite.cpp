@@ -1,0 +1,86 @@
+#include "ekfslam/benchmark/suite.hpp"
+
+#include <system_error>
+
+#include "ekfslam/benchmark/tables.hpp"
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/core/stopwatch.hpp"
+
+namespace ekfslam::benchmark {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void create_out_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError("cannot create the output folder '" + dir.string() + "'" +
+                     (ec ? ": " + ec.message() : "") + " (give --out a folder you can write)");
+  }
+}
+
+// Runs the planned jobs into out_dir/runs and fills the rest of the report.
+void run_and_summarize(SuiteReport& report, const JobCallback& on_finished) {
+  const SuiteOptions& o = report.options;
+  RunnerOptions runner;
+  runner.config = o.config;
+  runner.eval.max_dt_s = o.config.method.pipeline.max_time_difference_s;
+  runner.parallel_jobs = o.parallel_jobs;
+  runner.runs_dir = o.out_dir / "runs";
+  const core::TimePoint start = core::now();
+  report.results = run_jobs(report.sequences, report.jobs, runner, on_finished);
+  report.wall_s = core::ms_since(start) / 1000.0;
+  report.rows = aggregate(report.sequences, report.results);
+}
+
+// Suite `real`: every dataset under --data, every method.
+SuiteReport run_real_suite(SuiteReport report, const JobCallback& on_finished) {
+  const SuiteOptions& o = report.options;
+  if (o.data_dir.empty()) {
+    throw ConfigError("the real suite needs --data DIR: the folder that holds the sequences");
+  }
+  report.sequences = find_sequences(o.data_dir, o.search);
+  report.jobs = plan_jobs(report.sequences.size(), o.methods, o.runs);
+  create_out_dir(o.out_dir);
+  run_and_summarize(report, on_finished);
+  report.files = write_tables(report);
+  return report;
+}
+
+}  // namespace
+
+std::vector<std::string> suite_names() {
+  return {"real"};
+}
+
+SuiteReport run_suite(const std::string& suite, SuiteOptions options,
+                      const JobCallback& on_finished) {
+  if (options.methods.empty()) {
+    options.methods = pipeline::method_names();
+  }
+  for (const std::string& method : options.methods) {
+    pipeline::method_uses_seed(method);  // throws ConfigError naming the known methods
+  }
+  require_config(options.runs >= 1, "--runs", ">= 1", static_cast<double>(options.runs));
+  require_config(options.parallel_jobs >= 1, "--jobs", ">= 1",
+                 static_cast<double>(options.parallel_jobs));
+  if (options.out_dir.empty()) {
+    throw ConfigError("the benchmark needs --out DIR for its tables and runs");
+  }
+  options.search.dataset = options.config.dataset;
+  SuiteReport report;
+  report.suite = suite;
+  report.options = options;
+  if (suite == "real") {
+    return run_real_suite(std::move(report), on_finished);
+  }
+  std::string known;
+  for (const std::string& name : suite_names()) {
+    known += (known.empty() ? "" : ", ") + name;
+  }
+  throw ConfigError("unknown benchmark suite '" + suite + "' (known: " + known + ")");
+}
+
+}  // namespace ekfslam::benchmark
