@@ -26,13 +26,18 @@ inline std::vector<io::Frame> render_wall_frames(const io::Trajectory& truth,
   return frames;
 }
 
-/// Writes `frames` frames of the wall scene along sim::wall_trajectory() with ground truth
-/// into `dir` (must not exist or be empty).
-inline void write_wall_dataset(const std::filesystem::path& dir, int frames,
+/// Writes the wall scene seen along `truth`, with `truth` as its ground truth, into `dir`
+/// (must not exist or be empty).
+inline void write_wall_dataset(const std::filesystem::path& dir, const io::Trajectory& truth,
                                std::uint64_t seed = 0) {
-  const io::Trajectory truth = sim::wall_trajectory(frames);
   io::write_tof_folder(dir, sim::sr4000_nominal_intrinsics(), camera::RangeType::radial,
                        render_wall_frames(truth, seed), truth);
+}
+
+/// Writes `frames` frames of the wall scene along sim::wall_trajectory() with ground truth.
+inline void write_wall_dataset(const std::filesystem::path& dir, int frames,
+                               std::uint64_t seed = 0) {
+  write_wall_dataset(dir, sim::wall_trajectory(frames), seed);
 }
 
 }  // namespace ekfslam::test

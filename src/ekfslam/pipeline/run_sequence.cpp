@@ -7,6 +7,7 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/pipeline/baseline_estimator.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 #include "ekfslam/pipeline/vro_estimator.hpp"
 
@@ -49,7 +50,21 @@ std::size_t frames_dropped(double dt_s, double period_s) {
 }
 
 std::vector<std::string> method_names() {
-  return {"vro", "ekf", "ekf-fr"};
+  std::vector<std::string> names = {"vro", "ekf", "ekf-fr"};
+  for (const std::string& baseline : baseline::baseline_method_names()) {
+    names.push_back(baseline);
+  }
+  return names;
+}
+
+bool method_uses_seed(const std::string& method) {
+  if (method == "vro" || method == "ekf" || method == "ekf-fr") {
+    return true;
+  }
+  if (baseline::parse_baseline_method(method)) {
+    return false;
+  }
+  throw ConfigError("unknown method '" + method + "' (known: " + joined(method_names()) + ")");
 }
 
 std::unique_ptr<Estimator> make_estimator(const std::string& method, const MethodConfig& config,
@@ -60,6 +75,12 @@ std::unique_ptr<Estimator> make_estimator(const std::string& method, const Metho
   if (method == "ekf" || method == "ekf-fr") {
     return std::make_unique<EkfSlamEstimator>(config.vro, config.ekf, T_world_cam0, seed,
                                               method == "ekf-fr");
+  }
+  if (const auto kind = baseline::parse_baseline_method(method)) {
+    const frontend::FeatureConfig& features = config.vro.features;
+    return std::make_unique<BaselineEstimator>(
+        *kind, config.baseline,
+        baseline::BaselineInput{features.intensity, features.min_confidence_ratio}, T_world_cam0);
   }
   throw ConfigError("unknown method '" + method + "' (known: " + joined(method_names()) + ")");
 }
@@ -130,7 +151,7 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
   summary.frames = range.end - range.begin;
   const double period_s = median_frame_period(dataset, range.begin, range.end);
 
-  double process_ms = 0.0, load_ms = 0.0;
+  double process_ms = 0.0, process_cpu_ms = 0.0, load_ms = 0.0;
   std::vector<std::pair<std::string, double>> stage_sums;
   for (std::size_t i = range.begin; i < range.end; ++i) {
     const core::TimePoint load_start = core::now();
@@ -144,7 +165,9 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
     }
     load_ms += core::ms_since(load_start);
     const core::TimePoint process_start = core::now();
+    const double cpu_start = core::thread_cpu_ms();
     StepResult step = estimator.process(*frame);
+    process_cpu_ms += core::thread_cpu_ms() - cpu_start;
     process_ms += core::ms_since(process_start);
     if (i > range.begin) {
       step.frames_dropped = frames_dropped(frame->timestamp - dataset.timestamp(i - 1), period_s);
@@ -171,6 +194,7 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
   if (summary.steps > 0) {
     const double n = static_cast<double>(summary.steps);
     summary.ms_per_frame = process_ms / n;
+    summary.cpu_ms_per_frame = process_cpu_ms / n;
     summary.load_ms_per_frame = load_ms / n;
     summary.fps = summary.ms_per_frame > 0.0 ? 1000.0 / summary.ms_per_frame : 0.0;
     if (summary.filter_steps > 0) {

@@ -14,8 +14,12 @@
 
 namespace ekfslam::pipeline {
 
-/// The methods `ekfslam run --method` accepts.
+/// The methods `ekfslam run --method` accepts: vro, ekf, ekf-fr, then the OpenCV baselines.
 std::vector<std::string> method_names();
+
+/// Whether a method draws random numbers (vro, ekf, ekf-fr: its runs differ by seed) or is
+/// deterministic (the baselines ignore the seed). Throws ConfigError for an unknown method.
+bool method_uses_seed(const std::string& method);
 
 /// Builds the estimator of `method`; throws ConfigError naming the known methods for an
 /// unknown one, and for an invalid configuration.
@@ -59,6 +63,9 @@ struct RunSummary {
   std::size_t vro_failures = 0;
   std::size_t frames_dropped = 0;  ///< sum of StepResult::frames_dropped
   double ms_per_frame = 0.0;       ///< mean time of Estimator::process
+  /// Mean CPU time of the calling thread in Estimator::process: the step's compute cost
+  /// when OpenCV runs on one thread, not inflated by other processes sharing the cores.
+  double cpu_ms_per_frame = 0.0;
   double load_ms_per_frame = 0.0;  ///< mean time to read a frame from disk
   StageTimes ms_per_stage;         ///< mean per stage
   double fps = 0.0;                ///< 1000 / ms_per_frame

@@ -77,6 +77,7 @@ nlohmann::json summary_to_json(const RunSummary& s, const nlohmann::json& extra)
   j["vro_failures"] = s.vro_failures;
   j["frames_dropped"] = s.frames_dropped;
   j["ms_per_frame"] = s.ms_per_frame;
+  j["cpu_ms_per_frame"] = s.cpu_ms_per_frame;
   j["load_ms_per_frame"] = s.load_ms_per_frame;
   j["ms_per_stage"] = stage_times_to_json(s.ms_per_stage);
   j["fps"] = s.fps;
