@@ -87,9 +87,8 @@ int run_run(const RunOptions& opt) {
       pipeline::run_sequence(*dataset, *estimator, range, progress);
   progress.done();
 
-  nlohmann::json extra;
+  nlohmann::json extra = pipeline::dataset_provenance(*dataset);
   extra["seed"] = opt.seed;
-  extra["dataset"] = dataset->root().string();
   extra["first_frame"] = range.begin;
   extra["threads"] = opt.threads;
   extra["config"] = config::config_to_json(cfg);

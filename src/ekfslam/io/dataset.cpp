@@ -79,6 +79,15 @@ void DatasetBase::check_index(std::size_t index) const {
   }
 }
 
+void read_ground_truth_if_present(const fs::path& root, DatasetInfo& info) {
+  const fs::path file = root / "groundtruth.txt";
+  std::error_code ec;
+  if (fs::exists(file, ec)) {
+    info.ground_truth = read_tum_trajectory(file);
+    info.ground_truth_file = file;
+  }
+}
+
 Frame DatasetBase::empty_frame(std::size_t index) const {
   check_index(index);
   Frame frame(info_.camera);

@@ -55,6 +55,8 @@ class Dataset {
   virtual camera::RangeType range_type() const = 0;
   /// Ground truth (T_world_cam), when the dataset has one.
   virtual const std::optional<Trajectory>& ground_truth() const = 0;
+  /// The file the ground truth was read from (empty without ground truth).
+  virtual const std::filesystem::path& ground_truth_file() const = 0;
   /// Free-form facts about how the camera model was obtained (e.g. "fitted to sensor points,
   /// rms 2.5 px" or "camera.yaml"), printed by `ekfslam info`.
   virtual std::string camera_source() const = 0;

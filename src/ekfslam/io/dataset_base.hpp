@@ -19,9 +19,15 @@ struct DatasetInfo {
   camera::PinholeCamera camera;
   camera::RangeType range_type = camera::RangeType::z_depth;
   std::optional<Trajectory> ground_truth;
+  std::filesystem::path ground_truth_file;  ///< empty without ground truth
   std::string camera_source;
   std::vector<double> timestamps;  ///< one per frame [s]
 };
+
+/// Reads `root`/groundtruth.txt into info.ground_truth (and its path into
+/// info.ground_truth_file) when the file exists; every format keeps its ground truth there.
+/// Throws InputError when it exists but cannot be parsed.
+void read_ground_truth_if_present(const std::filesystem::path& root, DatasetInfo& info);
 
 class DatasetBase : public Dataset {
  public:
@@ -37,6 +43,9 @@ class DatasetBase : public Dataset {
   const camera::PinholeCamera& camera() const override { return info_.camera; }
   camera::RangeType range_type() const override { return info_.range_type; }
   const std::optional<Trajectory>& ground_truth() const override { return info_.ground_truth; }
+  const std::filesystem::path& ground_truth_file() const override {
+    return info_.ground_truth_file;
+  }
   std::string camera_source() const override { return info_.camera_source; }
 
  protected:

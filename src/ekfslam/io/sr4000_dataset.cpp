@@ -168,12 +168,10 @@ std::unique_ptr<Dataset> open_sr4000_dataset(const fs::path& root, const Dataset
                    camera::PinholeCamera(*intrinsics),
                    range_type,
                    std::nullopt,
+                   {},
                    source,
                    std::move(timestamps)};
-  std::error_code exists_error;
-  if (fs::exists(root / "groundtruth.txt", exists_error)) {
-    info.ground_truth = read_tum_trajectory(root / "groundtruth.txt");
-  }
+  read_ground_truth_if_present(root, info);
   return std::make_unique<Sr4000Dataset>(std::move(info), std::move(files));
 }
 

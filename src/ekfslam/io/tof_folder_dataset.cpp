@@ -78,14 +78,13 @@ std::unique_ptr<Dataset> open_tof_folder_dataset(const fs::path& root,
                    camera::PinholeCamera(intrinsics),
                    yaml.range_type.value_or(camera::RangeType::radial),
                    std::nullopt,
+                   {},
                    "camera.yaml (" + yaml_file.string() + ")",
                    {}};
   const double range_scale = options.depth_scale.value_or(
       list.range_scale.value_or(yaml.depth_scale.value_or(kTofDefaultRangeScale)));
   const double confidence_scale = list.confidence_scale.value_or(kTofDefaultConfidenceScale);
-  if (fs::exists(root / "groundtruth.txt", ec)) {
-    info.ground_truth = read_tum_trajectory(root / "groundtruth.txt");
-  }
+  read_ground_truth_if_present(root, info);
   for (const TofFrameEntry& entry : list.frames) {
     info.timestamps.push_back(entry.timestamp);
   }

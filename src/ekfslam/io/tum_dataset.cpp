@@ -132,6 +132,7 @@ std::unique_ptr<Dataset> open_tum_dataset(const fs::path& root, const DatasetOpt
                    camera::PinholeCamera(*intrinsics),
                    camera::RangeType::z_depth,
                    std::nullopt,
+                   {},
                    camera_source,
                    {}};
   double depth_scale = kTumDepthScale;
@@ -140,9 +141,7 @@ std::unique_ptr<Dataset> open_tum_dataset(const fs::path& root, const DatasetOpt
     info.range_type = yaml->range_type.value_or(info.range_type);
   }
   depth_scale = options.depth_scale.value_or(depth_scale);
-  if (fs::exists(root / "groundtruth.txt", ec)) {
-    info.ground_truth = read_tum_trajectory(root / "groundtruth.txt");
-  }
+  read_ground_truth_if_present(root, info);
   info.timestamps.reserve(pairs.size());
   for (const ImagePair& pair : pairs) {
     info.timestamps.push_back(pair.colour.timestamp);

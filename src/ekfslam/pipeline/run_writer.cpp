@@ -67,6 +67,15 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
   return j;
 }
 
+nlohmann::json dataset_provenance(const io::Dataset& dataset) {
+  nlohmann::json j;
+  j["dataset"] = dataset.root().string();
+  if (dataset.ground_truth()) {
+    j["ground_truth"] = dataset.ground_truth_file().string();
+  }
+  return j;
+}
+
 nlohmann::json summary_to_json(const RunSummary& s, const nlohmann::json& extra) {
   nlohmann::json j;
   j["method"] = s.method;

@@ -21,6 +21,10 @@ namespace ekfslam::pipeline {
 /// method has one.
 nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step);
 
+/// The summary.json entries that say where a run's data came from: "dataset" (its folder)
+/// and, when it has ground truth, "ground_truth" (that file), for `ekfslam report`.
+nlohmann::json dataset_provenance(const io::Dataset& dataset);
+
 /// summary.json's content: every RunSummary field, then the entries of `extra`.
 nlohmann::json summary_to_json(const RunSummary& summary, const nlohmann::json& extra);
 
