@@ -32,5 +32,32 @@ TEST(ChiSquare, RejectsInvalidArguments) {
   EXPECT_THROW(chi_square_quantile(std::nan(""), 2), std::invalid_argument);
 }
 
+TEST(ChiSquare, TwoDofDensityIsHalfTheExponential) {
+  for (double x : {0.0, 0.5, 2.0, 9.21}) {
+    EXPECT_NEAR(chi_square_density(x, 2), 0.5 * std::exp(-x / 2), 1e-12) << x;
+  }
+  EXPECT_EQ(chi_square_density(-1.0, 2), 0.0);
+}
+
+TEST(ChiSquare, DensityIntegratesToTheQuantilesProbability) {
+  // Trapezoidal integral of the density up to the 0.95 quantile.
+  for (double dof : {2.0, 4.0, 10.0}) {
+    const double x95 = chi_square_quantile(0.95, dof);
+    const int n = 20000;
+    double integral = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double a = x95 * i / n;
+      const double b = x95 * (i + 1) / n;
+      integral += 0.5 * (chi_square_density(a, dof) + chi_square_density(b, dof)) * (b - a);
+    }
+    EXPECT_NEAR(integral, 0.95, 1e-4) << "dof " << dof;
+  }
+}
+
+TEST(ChiSquare, DensityRejectsInvalidArguments) {
+  EXPECT_THROW(chi_square_density(1.0, 0), std::invalid_argument);
+  EXPECT_THROW(chi_square_density(std::nan(""), 2), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ekfslam::core
