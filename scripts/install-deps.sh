@@ -2,6 +2,8 @@
 # Installs the Debian 12 packages ekfslam needs. A quick no-op when all are present;
 # runs `apt-get update` once, only when something is missing.
 #   scripts/install-deps.sh            build + test dependencies
+#   scripts/install-deps.sh --test     also what only the tests run: chromium (headless),
+#                                      which renders the HTML report (`make test` uses this)
 set -euo pipefail
 
 packages=(
@@ -11,6 +13,15 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+for arg in "$@"; do
+  case "$arg" in
+    --test) packages+=(chromium) ;;
+    *)
+      echo "install-deps: unknown argument '$arg' (known: --test)" >&2
+      exit 1
+      ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

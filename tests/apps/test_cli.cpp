@@ -47,6 +47,7 @@ TEST(Cli, HelpListsTheSubcommands) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "info")) << r.output;
   EXPECT_TRUE(contains(r.output, "config")) << r.output;
+  EXPECT_TRUE(contains(r.output, "report")) << r.output;
   EXPECT_EQ(run("info --help").exit_code, 0);
   EXPECT_EQ(run("config --help").exit_code, 0);
 }
@@ -171,6 +172,38 @@ TEST(Cli, RunAndEvalMistakesAreNamed) {
                            (data / "groundtruth.txt").string());
   EXPECT_NE(no_gt.exit_code, 0);
   EXPECT_TRUE(contains(no_gt.output, "missing.txt")) << no_gt.output;
+}
+
+TEST(Cli, ReportOfTwoRunsIsOneHtmlFile) {
+  test::ScratchDir dir("cli_report");
+  const auto data = dir.path() / "wall";
+  test::write_wall_dataset(data, 8);
+  std::string run_dirs;
+  for (const char* method : {"vro", "ekf-fr"}) {
+    const auto out = dir.path() / method;
+    const Result r = run("run " + data.string() + " --method " + method + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    run_dirs += " " + out.string();
+  }
+  const auto html_file = dir.path() / "report" / "report.html";
+  const Result r = run("report" + run_dirs + " --out " + html_file.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "2 runs")) << r.output;
+  std::ifstream in(html_file);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* needle : {"<section id=\"summary\">", "<section id=\"trajectories\">",
+                             ">ground truth</text>", ">ekf-fr</text>"}) {
+    EXPECT_TRUE(contains(html, needle)) << needle;
+  }
+
+  EXPECT_EQ(run("report --help").exit_code, 0);
+  const Result missing = run("report " + (dir.path() / "nope").string() + " --out x.html");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_TRUE(contains(missing.output, "nope")) << missing.output;
+  const Result not_a_run =
+      run("report " + data.string() + " --out " + (dir.path() / "x.html").string());
+  EXPECT_EQ(not_a_run.exit_code, 1) << not_a_run.output;
+  EXPECT_TRUE(contains(not_a_run.output, "summary.json")) << not_a_run.output;
 }
 
 TEST(Cli, ConfigDumpReadsBackAndBadKeysAreNamed) {

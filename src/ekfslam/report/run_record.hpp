@@ -1,0 +1,58 @@
+#pragma once
+// What `ekfslam run ... --out DIR` wrote, read back for the report: summary.json,
+// log.jsonl (one JSON object per frame, see pipeline/run_writer.hpp) and trajectory.txt,
+// plus the ground truth the run names (or one given instead).
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ekfslam/io/trajectory.hpp"
+
+namespace ekfslam::report {
+
+/// One processed frame of the log (frame_error lines are counted, not kept).
+struct RunStep {
+  std::size_t index = 0;
+  double timestamp = 0.0;
+  bool vro_failed = false;
+  double ms_total = 0.0;
+  // EKF methods only (has_filter):
+  bool has_filter = false;
+  bool consistency_tested = false;
+  std::size_t stable_features = 0;
+  double pass_ratio = 1.0;
+  bool reset = false;
+  std::string reset_reason;
+  std::vector<double> stable_nis;  ///< time-averaged NIS of each stable feature
+};
+
+struct RunRecord {
+  std::filesystem::path dir;
+  std::string name;  ///< the folder's name
+  std::string method;
+  nlohmann::json summary;  ///< summary.json as written
+  std::vector<RunStep> steps;
+  std::size_t frame_errors = 0;  ///< log lines of frames that could not be read
+  io::Trajectory trajectory;
+  std::filesystem::path ground_truth_file;  ///< empty: no ground truth
+  std::optional<io::Trajectory> ground_truth;
+  /// Why the run has no ground truth although one was named (a file that is gone), or "".
+  std::string ground_truth_note;
+
+  /// Whether any step carries EKF diagnostics.
+  bool has_filter() const;
+};
+
+/// Reads the run folder `dir`. The ground truth is `ground_truth_file` when given (throws
+/// InputError when it cannot be read), else the file summary.json names as "ground_truth"
+/// when it still exists (else ground_truth_note says it is gone). Throws InputError naming
+/// the file (and line of log.jsonl) when one of the three files is missing or malformed.
+RunRecord read_run(const std::filesystem::path& dir,
+                   const std::optional<std::filesystem::path>& ground_truth_file = std::nullopt);
+
+}  // namespace ekfslam::report

@@ -1,0 +1,153 @@
+#include "ekfslam/report/html_report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/eval/trajectory_metrics.hpp"
+#include "ekfslam/report/markup.hpp"
+#include "ekfslam/report/run_record.hpp"
+#include "report_fixtures.hpp"
+#include "text_search.hpp"
+
+namespace ekfslam::report {
+namespace {
+
+using test::contains;
+using test::count_occurrences;
+using test::read_text_file;
+
+constexpr int kFrames = 30;
+
+class ReportOnWall : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { runs_ = new test::WallRuns(kFrames); }
+  static void TearDownTestSuite() { delete runs_; }
+  static test::WallRuns* runs_;
+};
+test::WallRuns* ReportOnWall::runs_ = nullptr;
+
+TEST_F(ReportOnWall, RunFoldersNameTheirDatasetAndGroundTruth) {
+  const RunRecord run = read_run(runs_->run_dirs()[2]);
+  EXPECT_EQ(run.method, "ekf-fr");
+  EXPECT_EQ(run.name, "ekf-fr");
+  EXPECT_EQ(run.summary.at("dataset").get<std::string>(), runs_->dataset().string());
+  EXPECT_EQ(run.ground_truth_file, runs_->dataset() / "groundtruth.txt");
+  ASSERT_TRUE(run.ground_truth.has_value());
+  EXPECT_EQ(run.ground_truth->size(), static_cast<std::size_t>(kFrames));
+  EXPECT_EQ(run.steps.size(), static_cast<std::size_t>(kFrames));
+  EXPECT_EQ(run.trajectory.size(), static_cast<std::size_t>(kFrames));
+  EXPECT_TRUE(run.has_filter());
+  EXPECT_FALSE(read_run(runs_->run_dirs()[0]).has_filter());
+}
+
+TEST_F(ReportOnWall, HasEverySectionAndAPlotOfEach) {
+  const std::string html = build_report(runs_->run_dirs());
+  for (const char* id : {"summary", "trajectories", "error", "consistency", "nis", "timing"}) {
+    EXPECT_TRUE(contains(html, std::string("<section id=\"") + id + "\">")) << id;
+  }
+  // trajectories 2, error 1, consistency timeline 2 and NIS 1 (ekf-fr only), timing 2
+  EXPECT_EQ(count_occurrences(html, "<svg xmlns="), 8u);
+  EXPECT_EQ(count_occurrences(html, "<svg class=\"plot-area\""), 8u);
+  EXPECT_FALSE(contains(html, "no data"));
+  for (const char* label :
+       {">vro</text>", ">ekf</text>", ">ekf-fr</text>", ">ground truth</text>", "χ²(2) density",
+        "Pass ratio of the consistency test · ekf-fr", "Stable features · ekf-fr"}) {
+    EXPECT_TRUE(contains(html, label)) << label;
+  }
+}
+
+TEST_F(ReportOnWall, SummaryTableShowsEachRunsAte) {
+  const std::string html = build_report(runs_->run_dirs());
+  const auto gt = io::read_tum_trajectory(runs_->dataset() / "groundtruth.txt");
+  for (const auto& dir : runs_->run_dirs()) {
+    const auto est = io::read_tum_trajectory(dir / "trajectory.txt");
+    const eval::TrajectoryMetrics m = eval::evaluate_trajectory(gt, est);
+    EXPECT_TRUE(contains(html, "<td>" + format_fixed(m.ate_rmse_m, 4) + "</td>")) << dir;
+  }
+}
+
+TEST_F(ReportOnWall, NeedsNothingFromTheNetwork) {
+  const std::string html = build_report(runs_->run_dirs());
+  EXPECT_TRUE(contains(html, "Content-Security-Policy"));
+  std::string without_namespace =
+      std::regex_replace(html, std::regex("xmlns=\"http://www.w3.org/2000/svg\""), "");
+  EXPECT_FALSE(contains(without_namespace, "http:")) << "a link or resource outside the file";
+  EXPECT_FALSE(contains(without_namespace, "https:"));
+  EXPECT_FALSE(contains(html, " src="));
+}
+
+TEST_F(ReportOnWall, AGroundTruthGivenReplacesTheNamedOne) {
+  // Positions stretched by half: the estimate fits it worse, and the report shows that.
+  const auto gt = io::read_tum_trajectory(runs_->dataset() / "groundtruth.txt");
+  io::Trajectory stretched = gt;
+  for (auto& pose : stretched) {
+    pose.T_world_cam.t *= 1.5;
+  }
+  const auto file = runs_->scratch() / "stretched_gt.txt";
+  io::write_tum_trajectory(file, stretched);
+  const auto& dir = runs_->run_dirs()[0];
+  EXPECT_EQ(read_run(dir, file).ground_truth_file, file);
+
+  const auto est = io::read_tum_trajectory(dir / "trajectory.txt");
+  const std::string ate_named = format_fixed(eval::evaluate_trajectory(gt, est).ate_rmse_m, 4);
+  const std::string ate_given =
+      format_fixed(eval::evaluate_trajectory(stretched, est).ate_rmse_m, 4);
+  ASSERT_NE(ate_named, ate_given);
+  ReportOptions options;
+  options.ground_truth_file = file;
+  const std::string html = build_report({dir}, options);
+  EXPECT_TRUE(contains(html, "<td>" + ate_given + "</td>"));
+  EXPECT_FALSE(contains(html, "<td>" + ate_named + "</td>"));
+}
+
+TEST_F(ReportOnWall, AGoneGroundTruthIsANoteNotAnError) {
+  const auto dir = runs_->scratch() / "moved";
+  std::filesystem::copy(runs_->run_dirs()[0], dir);
+  std::ifstream in(dir / "summary.json");
+  nlohmann::json summary = nlohmann::json::parse(in);
+  summary["ground_truth"] = (runs_->scratch() / "nowhere" / "groundtruth.txt").string();
+  std::ofstream(dir / "summary.json") << summary.dump();
+  const RunRecord run = read_run(dir);
+  EXPECT_FALSE(run.ground_truth.has_value());
+  EXPECT_TRUE(contains(run.ground_truth_note, "nowhere")) << run.ground_truth_note;
+  const std::string html = build_report({dir});
+  EXPECT_TRUE(contains(html, "nowhere"));
+  EXPECT_TRUE(contains(html, "(loop)"));  // EPEN of the estimate alone
+}
+
+TEST_F(ReportOnWall, WritesTheFile) {
+  const auto out = runs_->scratch() / "out" / "report.html";
+  write_report(runs_->run_dirs(), out, {.title = "wall <test>"});
+  const std::string html = read_text_file(out);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_TRUE(contains(html, "<h1>wall &lt;test&gt;</h1>"));
+}
+
+TEST(Report, BadRunFoldersAreInputErrorsNamingTheFile) {
+  EXPECT_THROW(build_report({}), InputError);
+  test::ScratchDir dir("report_bad");
+  try {
+    read_run(dir.path() / "missing");
+    FAIL() << "no error for a missing folder";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "missing")) << e.what();
+  }
+  std::ofstream(dir.path() / "summary.json") << R"({"method": "vro"})";
+  std::ofstream(dir.path() / "log.jsonl") << R"({"index": 0, "timestamp": 0.0})"
+                                          << "\n"
+                                          << "not json\n";
+  try {
+    read_run(dir.path());
+    FAIL() << "no error for a malformed log";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "log.jsonl:2")) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ekfslam::report
