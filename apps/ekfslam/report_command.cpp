@@ -27,7 +27,7 @@ int run_report(const ReportCommandOptions& opt) {
   }
   const std::vector<std::filesystem::path> dirs(opt.run_dirs.begin(), opt.run_dirs.end());
   report::write_report(dirs, opt.out, options);
-  std::printf("wrote %s (%zu runs)\n", opt.out.c_str(), dirs.size());
+  std::printf("wrote %s (%zu run%s)\n", opt.out.c_str(), dirs.size(), dirs.size() == 1 ? "" : "s");
   return 0;
 }
 

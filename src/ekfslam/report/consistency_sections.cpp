@@ -198,7 +198,8 @@ std::string consistency_section(const ReportRuns& runs) {
   }
   if (!any) {
     html +=
-        "<p class=\"note\">No run ran the consistency test (only <code>ekf-fr</code> does).</p>\n";
+        "<p class=\"note\">No step of these runs was tested: only <code>ekf-fr</code> runs the "
+        "test, at the steps that have stable features.</p>\n";
   }
   return html + "</section>\n";
 }
@@ -215,7 +216,8 @@ std::string nis_section(const ReportRuns& runs) {
   }
   if (!any) {
     html +=
-        "<p class=\"note\">No run has stable features (only <code>ekf-fr</code> tests them).</p>\n";
+        "<p class=\"note\">No stable features were tested in these runs (only <code>ekf-fr</code> "
+        "tests them).</p>\n";
   }
   return html + "</div>\n</section>\n";
 }
