@@ -13,12 +13,16 @@ FUZZ_SECONDS ?= 60
 SANITIZER_ENV = ASAN_OPTIONS=exitcode=86:detect_leaks=1:check_initialization_order=1:strict_init_order=1 \
                 UBSAN_OPTIONS=exitcode=86:print_stacktrace=1
 
-.PHONY: all deps configure build test test-asan fuzz demo bench format clean
+.PHONY: all deps test-deps configure build test test-asan fuzz demo bench format clean
 
 all: build
 
 deps:
 	@scripts/install-deps.sh
+
+# The tests also need headless chromium (the HTML report's browser test); the demo does not.
+test-deps:
+	@scripts/install-deps.sh --test
 
 configure: deps
 	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release --log-level=WARNING $(CMAKE_FLAGS)
@@ -26,7 +30,7 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j$(JOBS)
 
-test: build
+test: test-deps build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
 # Every test under AddressSanitizer + UndefinedBehaviorSanitizer, in its own build folder:

@@ -5,6 +5,7 @@ add_executable(ekfslam
   ekfslam/run_command.cpp
   ekfslam/eval_command.cpp
   ekfslam/simulate_command.cpp
-  ekfslam/benchmark_command.cpp)
-target_link_libraries(ekfslam PRIVATE ekfslam::benchmark ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::sim ekfslam::io CLI11::CLI11)
+  ekfslam/benchmark_command.cpp
+  ekfslam/report_command.cpp)
+target_link_libraries(ekfslam PRIVATE ekfslam::benchmark ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::report ekfslam::sim ekfslam::io CLI11::CLI11)
 ekfslam_set_warnings(ekfslam)

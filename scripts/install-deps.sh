@@ -2,7 +2,9 @@
 # Installs the Debian 12 packages ekfslam needs. A quick no-op when all are present;
 # runs `apt-get update` once, only when something is missing.
 #   scripts/install-deps.sh            build + test dependencies (gcc's ASan/UBSan included)
-#   scripts/install-deps.sh fuzz       the same plus clang and its libFuzzer (make fuzz)
+#   scripts/install-deps.sh --test     also what only the tests run: chromium (headless),
+#                                      which renders the HTML report (`make test` uses this)
+#   scripts/install-deps.sh fuzz       also clang and its libFuzzer (make fuzz)
 set -euo pipefail
 
 packages=(
@@ -12,9 +14,16 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
-if [ "${1:-}" = "fuzz" ]; then
-  packages+=(clang libclang-rt-14-dev)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --test) packages+=(chromium) ;;
+    fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    *)
+      echo "install-deps: unknown argument '$arg' (known: --test, fuzz)" >&2
+      exit 1
+      ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

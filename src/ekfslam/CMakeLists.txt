@@ -1,6 +1,6 @@
 # One static library per module; dependencies point one way:
-# core -> camera -> io -> (frontend -> baseline, filter, eval, sim) -> pipeline -> config
-#   -> benchmark -> apps
+# core -> camera -> io -> (frontend -> baseline, filter, eval, report, sim) -> pipeline
+#   -> config -> benchmark -> apps
 add_subdirectory(core)
 add_subdirectory(camera)
 add_subdirectory(io)
@@ -8,6 +8,7 @@ add_subdirectory(frontend)
 add_subdirectory(baseline)
 add_subdirectory(filter)
 add_subdirectory(eval)
+add_subdirectory(report)
 add_subdirectory(pipeline)
 add_subdirectory(sim)
 add_subdirectory(config)
