@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
 #include <fstream>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "support/test_data.hpp"
@@ -30,9 +34,11 @@ class EkfOnWall : public ::testing::Test {
   static void TearDownTestSuite() { delete dir_; }
 
   static Steps run(const std::string& method, const MethodConfig& config = {},
-                   std::uint64_t seed = 0, const std::string& name = "wall") {
+                   std::uint64_t seed = 0, const std::string& name = "wall",
+                   bool record_features = false) {
     const auto dataset = io::open_dataset(dir_->path() / name);
     const auto estimator = make_estimator(method, config, initial_pose(*dataset, 0, {}), seed);
+    estimator->set_record_features(record_features);
     Steps steps;
     run_sequence(*dataset, *estimator, {}, steps);
     return steps;
@@ -94,6 +100,47 @@ TEST_F(EkfOnWall, SameSeedSameTrajectory) {
   ASSERT_EQ(a.steps.size(), b.steps.size());
   for (std::size_t i = 0; i < a.steps.size(); ++i) {
     EXPECT_EQ(a.steps[i].T_world_cam.t, b.steps[i].T_world_cam.t) << i;
+  }
+}
+
+TEST_F(EkfOnWall, RecordedFeaturesAgreeWithTheStepsCountsAndChangeNothing) {
+  std::size_t resets = 0;
+  for (const char* method : {"ekf", "ekf-fr"}) {
+    const Steps plain = run(method);
+    const Steps recorded = run(method, {}, 0, "wall", true);
+    ASSERT_EQ(plain.steps.size(), recorded.steps.size());
+    for (std::size_t k = 0; k < plain.steps.size(); ++k) {
+      EXPECT_EQ(plain.steps[k].T_world_cam.t, recorded.steps[k].T_world_cam.t) << method << k;
+      EXPECT_TRUE(plain.steps[k].filter->features.empty());
+      EXPECT_TRUE(plain.steps[k].vro_inlier_pixels.empty());
+      const FilterDiagnostics& d = *recorded.steps[k].filter;
+      resets += d.reset ? 1 : 0;
+      ASSERT_EQ(d.features.size(), d.map_size) << method << k;
+      std::set<std::uint64_t> ids;
+      std::map<FeatureStatus, std::size_t> count;
+      for (const FeatureRecord& f : d.features) {
+        ids.insert(f.id);
+        ++count[f.status];
+        EXPECT_TRUE(f.p_world_feature.allFinite());
+        if (f.status != FeatureStatus::not_predicted) {
+          EXPECT_GT(f.S.determinant(), 0.0);
+          EXPECT_GT(f.S(0, 0), 0.0);
+          EXPECT_GE(f.predicted_pixel.x(), -0.5);
+          EXPECT_LE(f.predicted_pixel.x(), 175.5);
+        }
+      }
+      EXPECT_EQ(ids.size(), d.features.size()) << "ids are unique";
+      EXPECT_EQ(d.features.size() - count[FeatureStatus::not_predicted], d.predicted_visible)
+          << method << k;
+      EXPECT_EQ(count[FeatureStatus::low_innovation_inlier], d.liis) << method << k;
+      EXPECT_EQ(count[FeatureStatus::high_innovation_inlier], d.hiis) << method << k;
+      EXPECT_EQ(count[FeatureStatus::outlier] + d.liis + d.hiis, d.icms) << method << k;
+      EXPECT_EQ(recorded.steps[k].vro_inlier_pixels.size(), recorded.steps[k].inliers);
+    }
+  }
+  EXPECT_GT(resets, 0u) << "the check should cover a reset's rerun too";
+  for (const StepResult& step : run("vro", {}, 0, "wall", true).steps) {
+    EXPECT_EQ(step.vro_inlier_pixels.size(), step.inliers);
   }
 }
 

@@ -22,6 +22,34 @@ std::vector<std::size_t> all_indices(std::size_t n) {
   return indices;
 }
 
+/// One record per feature of `state`, in state order. `icm` and `inlier_features` are the
+/// step's last search and its inliers (feature indices, the first `lii_count` LIIs, the rest
+/// HIIs), their indices valid in `state`: features added after the search come last.
+std::vector<FeatureRecord> feature_records(const filter::EkfState& state,
+                                           const filter::IndividualCompatibilityResult& icm,
+                                           const std::vector<std::size_t>& inlier_features,
+                                           std::size_t lii_count) {
+  std::vector<FeatureRecord> records(state.feature_count());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    records[i].id = state.features[i].id;
+    records[i].p_world_feature = state.p_world_feature(i);
+  }
+  for (const filter::PredictedFeature& visible : icm.predicted_visible) {
+    FeatureRecord& record = records[visible.feature];
+    record.status = FeatureStatus::unmatched;
+    record.predicted_pixel = visible.prediction.pixel;
+    record.S = visible.prediction.S;
+  }
+  for (const filter::IndividuallyCompatibleMatch& m : icm.matches) {
+    records[m.feature].status = FeatureStatus::outlier;
+  }
+  for (std::size_t k = 0; k < inlier_features.size(); ++k) {
+    records[inlier_features[k]].status = k < lii_count ? FeatureStatus::low_innovation_inlier
+                                                       : FeatureStatus::high_innovation_inlier;
+  }
+  return records;
+}
+
 }  // namespace
 
 EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlamConfig& config,
@@ -39,8 +67,10 @@ EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlam
 StepResult EkfSlamEstimator::process(const io::Frame& frame) {
   // SPEC §4.A: visual-range odometry u_{k−1}, Q_{k−1}.
   const frontend::VroResult vro = vro_.process(frame, rng_);
-  StepResult step = step_from_vro(frame, vro);
+  StepResult step = step_from_vro(frame, vro, vro_.current_features(), records_features());
   FilterDiagnostics diag;
+  filter::IndividualCompatibilityResult icm;  // the step's last search (SPEC §4.B)
+  std::vector<std::size_t> inliers;           // its LIIs, then its HIIs
   const auto t0 = core::now();
 
   if (!started_) {
@@ -53,25 +83,30 @@ StepResult EkfSlamEstimator::process(const io::Frame& frame) {
     started_ = true;
   } else {
     const core::Pose T_world_previous = state_.T_world_cam();  // x̂_{k−1|k−1}: resets start here
-    filter::IndividualCompatibilityResult icm;
     if (vro.failed()) {
       reset_pending_ = with_reset_;  // SPEC §8: ekf-fr starts anew at the next good frame
     }
     if (reset_pending_ && vro.ok()) {
-      reset_and_rerun(frame, vro, T_world_previous, icm, diag);
+      inliers = reset_and_rerun(frame, vro, T_world_previous, icm, diag);
       diag.reset_reason = "vro_failure";
       reset_pending_ = false;
     } else {
       remove_obsolete_features(diag);                                     // SPEC §6
-      const auto inliers = filter_step(frame, vro, icm, diag);            // SPEC §4.B–E
+      inliers = filter_step(frame, vro, icm, diag);                       // SPEC §4.B–E
       if (with_reset_ && vro.ok() && !test_consistency(inliers, diag)) {  // SPEC §4.F, §5
-        reset_and_rerun(frame, vro, T_world_previous, icm, diag);
+        inliers = reset_and_rerun(frame, vro, T_world_previous, icm, diag);
         diag.reset_reason = "consistency";
       }
     }
-    if (!restart_if_unhealthy(frame, vro, T_world_previous, diag)) {  // SPEC §8
-      add_new_features(frame, vro, icm, diag);                        // SPEC §6
+    if (restart_if_unhealthy(frame, vro, T_world_previous, diag)) {  // SPEC §8
+      icm = {};  // its features are gone with the old map
+      inliers.clear();
+    } else {
+      add_new_features(frame, vro, icm, diag);  // SPEC §6
     }
+  }
+  if (records_features()) {
+    diag.features = feature_records(state_, icm, inliers, diag.liis);
   }
 
   diag.map_size = state_.feature_count();
@@ -219,10 +254,9 @@ bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_f
   return result.consistent;
 }
 
-void EkfSlamEstimator::reset_and_rerun(const io::Frame& frame, const frontend::VroResult& vro,
-                                       const core::Pose& T_world_previous,
-                                       filter::IndividualCompatibilityResult& icm,
-                                       FilterDiagnostics& diag) {
+std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
+    const io::Frame& frame, const frontend::VroResult& vro, const core::Pose& T_world_previous,
+    filter::IndividualCompatibilityResult& icm, FilterDiagnostics& diag) {
   // SPEC §5: a new process from x̂_{k−1|k−1}: the pose is kept, P holds the VRO pose-change
   // variances between k−1 and k, the map is re-initialized from frame k−1's VRO inliers.
   Mat7 P_pose = Mat7::Zero();
@@ -244,8 +278,8 @@ void EkfSlamEstimator::reset_and_rerun(const io::Frame& frame, const frontend::V
   diag.update_ms = before.update_ms;
   diag.consistency_ms = before.consistency_ms;
   start_process(T_world_previous, P_pose, vro_.previous_features(), candidates, frame.camera, diag);
-  filter_step(frame, vro, icm, diag);  // step k again, in the new process
   diag.reset = true;
+  return filter_step(frame, vro, icm, diag);  // step k again, in the new process
 }
 
 bool EkfSlamEstimator::restart_if_unhealthy(const io::Frame& frame, const frontend::VroResult& vro,

@@ -53,16 +53,18 @@ class EkfSlamEstimator : public Estimator {
                            const camera::PinholeCamera& camera, FilterDiagnostics& diag);
   // SPEC §6: obsolete features out.
   void remove_obsolete_features(FilterDiagnostics& diag);
-  // SPEC §4.B–E on the current state; returns the features that were inliers.
+  // SPEC §4.B–E on the current state; returns the features that were inliers: the
+  // diag.liis LIIs first, then the HIIs.
   std::vector<std::size_t> filter_step(const io::Frame& frame, const frontend::VroResult& vro,
                                        filter::IndividualCompatibilityResult& icm,
                                        FilterDiagnostics& diag);
   // SPEC §5: the consistency test of the step's inliers; false = reset.
   bool test_consistency(const std::vector<std::size_t>& inlier_features, FilterDiagnostics& diag);
-  // SPEC §5 reset: a new process from step k−1, then step k again.
-  void reset_and_rerun(const io::Frame& frame, const frontend::VroResult& vro,
-                       const core::Pose& T_world_previous,
-                       filter::IndividualCompatibilityResult& icm, FilterDiagnostics& diag);
+  // SPEC §5 reset: a new process from step k−1, then step k again; returns its inliers.
+  std::vector<std::size_t> reset_and_rerun(const io::Frame& frame, const frontend::VroResult& vro,
+                                           const core::Pose& T_world_previous,
+                                           filter::IndividualCompatibilityResult& icm,
+                                           FilterDiagnostics& diag);
   // SPEC §8: a covariance that is not positive definite or a NaN forces a new process at
   // the dead-reckoned pose, its map from frame k; returns whether it did.
   bool restart_if_unhealthy(const io::Frame& frame, const frontend::VroResult& vro,

@@ -12,7 +12,8 @@ double StepResult::total_ms() const {
   return total;
 }
 
-StepResult step_from_vro(const io::Frame& frame, const frontend::VroResult& vro) {
+StepResult step_from_vro(const io::Frame& frame, const frontend::VroResult& vro,
+                         const frontend::FrameFeatures& current, bool record_features) {
   StepResult step;
   step.timestamp = frame.timestamp;
   step.vro_failed = vro.failed();
@@ -24,6 +25,12 @@ StepResult step_from_vro(const io::Frame& frame, const frontend::VroResult& vro)
                        {"matching", vro.timing.matching_ms},
                        {"ransac", vro.timing.ransac_ms},
                        {"covariance", vro.timing.covariance_ms}};
+  if (record_features) {
+    step.vro_inlier_pixels.reserve(vro.inlier_matches.size());
+    for (const frontend::Match& m : vro.inlier_matches) {
+      step.vro_inlier_pixels.push_back(current.keypoints[m.current].pixel);
+    }
+  }
   return step;
 }
 

@@ -3,6 +3,7 @@
 // returning the pose estimate and the step's diagnostics.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -16,6 +17,25 @@ namespace ekfslam::pipeline {
 
 /// Milliseconds spent per named stage of one step, in the order the stages ran.
 using StageTimes = std::vector<std::pair<std::string, double>>;
+
+/// What became of a map feature at a step (the colours of the paper's Fig. 3).
+enum class FeatureStatus {
+  not_predicted,           ///< not predicted visible (out of view, or added after the search)
+  unmatched,               ///< predicted visible, no individually compatible match
+  outlier,                 ///< an ICM that was neither an LII nor an HII
+  low_innovation_inlier,   ///< SPEC §4.C
+  high_innovation_inlier,  ///< SPEC §4.E
+};
+
+/// One map feature at the end of a step, for the visualization.
+struct FeatureRecord {
+  std::uint64_t id = 0;
+  Vec3 p_world_feature = Vec3::Zero();  ///< x̂_k|k
+  FeatureStatus status = FeatureStatus::not_predicted;
+  /// ĥ_k|k−1 and S_k|k−1 (2×2, pixels²) of the search (SPEC §4.B); zero when not predicted.
+  Vec2 predicted_pixel = Vec2::Zero();
+  Mat2 S = Mat2::Zero();
+};
 
 /// What an EKF step did (SPEC §4–§6), for the run log and the visualization.
 struct FilterDiagnostics {
@@ -41,6 +61,9 @@ struct FilterDiagnostics {
   double update_ms = 0.0;         ///< §4.D–E
   double map_ms = 0.0;            ///< §6 and new processes
   double consistency_ms = 0.0;    ///< §5
+  /// One per map feature after the step, in state order; filled only when the estimator
+  /// records features (Estimator::set_record_features).
+  std::vector<FeatureRecord> features;
 };
 
 struct StepResult {
@@ -55,6 +78,8 @@ struct StepResult {
   std::size_t matches = 0;
   std::size_t inliers = 0;
   StageTimes ms_per_stage;
+  /// Pixels in frame k of the VRO inliers; filled only when the estimator records features.
+  std::vector<Vec2> vro_inlier_pixels;
   /// EKF methods only.
   std::optional<FilterDiagnostics> filter;
 
@@ -68,6 +93,15 @@ class Estimator {
   virtual std::string name() const = 0;
   /// Processes the next frame of the sequence.
   virtual StepResult process(const io::Frame& frame) = 0;
+
+  /// Whether process() fills the per-feature data of its result (StepResult::
+  /// vro_inlier_pixels, FilterDiagnostics::features) for the visualization. Off by default:
+  /// a normal run does not pay for it.
+  void set_record_features(bool on) { record_features_ = on; }
+  bool records_features() const { return record_features_; }
+
+ private:
+  bool record_features_ = false;
 };
 
 }  // namespace ekfslam::pipeline

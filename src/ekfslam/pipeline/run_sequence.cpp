@@ -130,6 +130,7 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
         it->second += ms;
       }
     }
+    observer.on_frame(i, *frame, step);
     observer.on_step(i, step);
   }
   if (summary.steps > 0) {

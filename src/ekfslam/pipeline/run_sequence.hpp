@@ -42,6 +42,10 @@ class RunObserver {
  public:
   virtual ~RunObserver() = default;
   virtual void on_step(std::size_t frame_index, const StepResult& step) = 0;
+  /// The frame a step came from, told just before on_step, for observers that draw or map
+  /// it (viz/); the default ignores it.
+  virtual void on_frame(std::size_t /*frame_index*/, const io::Frame& /*frame*/,
+                        const StepResult& /*step*/) {}
   /// A frame that could not be loaded (corrupt or missing file): it gets no pose.
   virtual void on_frame_error(std::size_t frame_index, double timestamp,
                               const std::string& message) = 0;
