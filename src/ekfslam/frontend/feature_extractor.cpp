@@ -159,26 +159,6 @@ bool valid_sensor_point(const cv::Vec3f& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && p[2] > 0.0f;
 }
 
-/// 255 where a keypoint would be kept (valid range, valid sensor point, confidence at or
-/// above the threshold), 0 elsewhere.
-cv::Mat usable_pixel_mask(const io::Frame& frame, bool has_confidence, float confidence_threshold) {
-  cv::Mat mask(frame.range.size(), CV_8UC1);
-  const bool has_points = !frame.points.empty();
-  for (int r = 0; r < mask.rows; ++r) {
-    const auto* range = frame.range.ptr<float>(r);
-    const auto* confidence = has_confidence ? frame.confidence.ptr<float>(r) : nullptr;
-    const auto* points = has_points ? frame.points.ptr<cv::Vec3f>(r) : nullptr;
-    auto* out = mask.ptr<std::uint8_t>(r);
-    for (int c = 0; c < mask.cols; ++c) {
-      const bool usable = std::isfinite(range[c]) && range[c] > 0.0f &&
-                          (!points || valid_sensor_point(points[c])) &&
-                          (!confidence || confidence[c] >= confidence_threshold);
-      out[c] = usable ? 255 : 0;
-    }
-  }
-  return mask;
-}
-
 }  // namespace
 
 cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapping) {
@@ -194,6 +174,31 @@ cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapp
     return cv::Mat(intensity.size(), CV_8UC1);
   }
   return stretch_16u(intensity, mapping);
+}
+
+float confidence_threshold(const io::Frame& frame, double min_confidence_ratio) {
+  return frame.confidence.empty()
+             ? 0.0f
+             : static_cast<float>(min_confidence_ratio) * max_confidence(frame.confidence);
+}
+
+cv::Mat usable_pixel_mask(const io::Frame& frame, float min_confidence) {
+  const bool has_confidence = !frame.confidence.empty();
+  cv::Mat mask(frame.range.size(), CV_8UC1);
+  const bool has_points = !frame.points.empty();
+  for (int r = 0; r < mask.rows; ++r) {
+    const auto* range = frame.range.ptr<float>(r);
+    const auto* confidence = has_confidence ? frame.confidence.ptr<float>(r) : nullptr;
+    const auto* points = has_points ? frame.points.ptr<cv::Vec3f>(r) : nullptr;
+    auto* out = mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < mask.cols; ++c) {
+      const bool usable = std::isfinite(range[c]) && range[c] > 0.0f &&
+                          (!points || valid_sensor_point(points[c])) &&
+                          (!confidence || confidence[c] >= min_confidence);
+      out[c] = usable ? 255 : 0;
+    }
+  }
+  return mask;
 }
 
 struct FeatureExtractor::Detector {
@@ -233,13 +238,10 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
 
   const cv::Mat image = to_detector_image(frame.intensity, config_.intensity);
   const bool has_confidence = !frame.confidence.empty();
-  const float confidence_threshold =
-      has_confidence
-          ? static_cast<float>(config_.min_confidence_ratio) * max_confidence(frame.confidence)
-          : 0.0f;
+  const float min_confidence = confidence_threshold(frame, config_.min_confidence_ratio);
   cv::Mat mask;
   if (config_.mask_unusable_pixels) {
-    mask = usable_pixel_mask(frame, has_confidence, confidence_threshold);
+    mask = usable_pixel_mask(frame, min_confidence);
   }
   std::vector<cv::KeyPoint> cv_keypoints;
   cv::Mat cv_descriptors;
@@ -295,7 +297,7 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
       ++out.dropped_invalid_range;
       continue;
     }
-    if (has_confidence && !(frame.confidence.at<float>(v, u) >= confidence_threshold)) {
+    if (has_confidence && !(frame.confidence.at<float>(v, u) >= min_confidence)) {
       ++out.dropped_low_confidence;  // SPEC §2.2; NaN confidence counts as low
       continue;
     }

@@ -50,6 +50,15 @@ struct FeatureConfig {
 /// IntensityMapping). Throws InputError for other types.
 cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapping);
 
+/// min_confidence_ratio · the frame's largest confidence: the threshold of SPEC §2.2 (0 when
+/// the frame has no confidence image).
+float confidence_threshold(const io::Frame& frame, double min_confidence_ratio);
+
+/// 255 where a pixel has a valid range (finite, > 0), a valid sensor point (when the frame
+/// has them) and a confidence at or above `min_confidence` (when it has one); 0 elsewhere.
+/// The frame's range, confidence and points must be of the types io::Frame documents.
+cv::Mat usable_pixel_mask(const io::Frame& frame, float min_confidence);
+
 class FeatureExtractor {
  public:
   /// Throws ConfigError on an invalid configuration.
