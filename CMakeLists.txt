@@ -14,7 +14,7 @@ set(EKFSLAM_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data"
     CACHE PATH "Recorded sequences read by tests and benchmarks (read in place, never copied)")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d videoio)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -1,0 +1,99 @@
+#include "ekfslam/viz/overlay_recorder.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <array>
+#include <cstdio>
+#include <utility>
+#include <vector>
+
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/core/stopwatch.hpp"
+
+namespace ekfslam::viz {
+namespace {
+
+struct Codec {
+  const char* name;
+  int fourcc;
+};
+
+int fourcc(const char* name) {
+  return cv::VideoWriter::fourcc(name[0], name[1], name[2], name[3]);
+}
+
+/// The codecs to try for a file, best first.
+std::vector<Codec> codecs_for(const std::filesystem::path& video) {
+  const std::string ext = video.extension().string();
+  if (ext == ".mp4") {
+    return {{"avc1", fourcc("avc1")}, {"mp4v", fourcc("mp4v")}};
+  }
+  if (ext == ".avi") {
+    return {{"MJPG", fourcc("MJPG")}};
+  }
+  throw InputError("--video " + video.string() + ": the file must end in .mp4 or .avi");
+}
+
+}  // namespace
+
+OverlayRecorder::OverlayRecorder(RecorderOutputs outputs, const OverlayConfig& config)
+    : outputs_(std::move(outputs)), config_(config) {
+  validate(config_);
+  require_config(outputs_.fps > 0.0 && outputs_.fps <= 1000.0, "video fps", "in (0, 1000]",
+                 outputs_.fps);
+  if (!outputs_.video.empty()) {
+    codecs_for(outputs_.video);  // the extension is checked before the run starts
+  }
+  if (!outputs_.png_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(outputs_.png_dir, error);
+    if (error || !std::filesystem::is_directory(outputs_.png_dir)) {
+      throw InputError("cannot create the PNG folder " + outputs_.png_dir.string());
+    }
+  }
+}
+
+void OverlayRecorder::open_video(const cv::Size& size) {
+  for (const Codec& codec : codecs_for(outputs_.video)) {
+    if (video_.open(outputs_.video.string(), cv::CAP_FFMPEG, codec.fourcc, outputs_.fps, size)) {
+      codec_ = codec.name;
+      size_ = size;
+      return;
+    }
+  }
+  throw InputError("cannot open the video " + outputs_.video.string() +
+                   " for writing (OpenCV's FFmpeg backend)");
+}
+
+void OverlayRecorder::on_frame(std::size_t frame_index, const io::Frame& frame,
+                               const pipeline::StepResult& step) {
+  const core::TimePoint start = core::now();
+  track_.add(step);
+  cv::Mat canvas = render_overlay(frame_index, step, frame, track_, config_);
+  if (!outputs_.video.empty()) {
+    if (!video_.isOpened()) {
+      open_video(canvas.size());
+    }
+    if (canvas.size() != size_) {  // a camera of another size mid-run: keep the video's
+      cv::resize(cv::Mat(canvas), canvas, size_, 0.0, 0.0, cv::INTER_AREA);
+    }
+    video_.write(canvas);
+  }
+  if (!outputs_.png_dir.empty()) {
+    std::array<char, 32> name{};
+    std::snprintf(name.data(), name.size(), "frame_%06zu.png", frame_index);
+    const std::filesystem::path path = outputs_.png_dir / name.data();
+    if (!cv::imwrite(path.string(), canvas)) {
+      throw InputError("cannot write " + path.string());
+    }
+  }
+  ++frames_;
+  total_ms_ += core::ms_since(start);
+}
+
+void OverlayRecorder::finish() {
+  video_.release();
+}
+
+}  // namespace ekfslam::viz
