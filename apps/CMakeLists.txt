@@ -4,6 +4,8 @@ add_executable(ekfslam
   ekfslam/config_command.cpp
   ekfslam/run_command.cpp
   ekfslam/eval_command.cpp
-  ekfslam/simulate_command.cpp)
-target_link_libraries(ekfslam PRIVATE ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::sim ekfslam::io CLI11::CLI11)
+  ekfslam/simulate_command.cpp
+  ekfslam/plot_command.cpp)
+target_link_libraries(ekfslam PRIVATE ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::sim
+  ekfslam::viz ekfslam::io CLI11::CLI11)
 ekfslam_set_warnings(ekfslam)

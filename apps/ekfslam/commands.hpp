@@ -17,5 +17,6 @@ Subcommand add_config_command(CLI::App& app);
 Subcommand add_eval_command(CLI::App& app);
 Subcommand add_run_command(CLI::App& app);
 Subcommand add_simulate_command(CLI::App& app);
+Subcommand add_plot_command(CLI::App& app);
 
 }  // namespace ekfslam::app

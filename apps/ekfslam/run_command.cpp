@@ -1,20 +1,29 @@
 // `ekfslam run DATASET --method M --out DIR`: runs an estimator over a dataset and writes
-// trajectory.txt, log.jsonl and summary.json.
+// trajectory.txt, log.jsonl and summary.json; on request also the overlay video or PNGs
+// (--video, --frames-png) and the terrain map (--map).
 
 #include <unistd.h>
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "ekfslam/config/config.hpp"
+#include "ekfslam/core/error.hpp"
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
+#include "ekfslam/viz/colors.hpp"
+#include "ekfslam/viz/map_image.hpp"
+#include "ekfslam/viz/overlay_recorder.hpp"
+#include "ekfslam/viz/ply_writer.hpp"
 
 namespace ekfslam::app {
 namespace {
@@ -27,20 +36,51 @@ struct RunOptions {
   std::string frames;
   std::string out;
   int threads = 1;
+  viz::RecorderOutputs overlay;  // --video, --frames-png, --video-fps
+  std::string map;               // --map FILE.ply
+  viz::VoxelMapConfig map_config;
 };
 
-// Writes the run's files and, when stderr is a terminal, draws a progress bar.
+// Adds every processed frame to the terrain map at the pose the run gave it.
+class MapBuilder : public pipeline::RunObserver {
+ public:
+  explicit MapBuilder(viz::VoxelMap& map) : map_(map) {}
+  void on_frame(std::size_t, const io::Frame& frame, const pipeline::StepResult& step) override {
+    map_.add_frame(frame, step.T_world_cam);
+  }
+  void on_step(std::size_t, const pipeline::StepResult&) override {}
+  void on_frame_error(std::size_t, double, const std::string&) override {}
+
+ private:
+  viz::VoxelMap& map_;
+};
+
+// Tells every observer (the run's files first) and, when stderr is a terminal, draws a
+// progress bar.
 class RunProgress : public pipeline::RunObserver {
  public:
-  RunProgress(pipeline::RunWriter& writer, std::size_t first, std::size_t total)
-      : writer_(writer), first_(first), total_(total), draw_(::isatty(STDERR_FILENO) == 1) {}
+  RunProgress(std::vector<pipeline::RunObserver*> observers, std::size_t first, std::size_t total)
+      : observers_(std::move(observers)),
+        first_(first),
+        total_(total),
+        draw_(::isatty(STDERR_FILENO) == 1) {}
 
+  void on_frame(std::size_t index, const io::Frame& frame,
+                const pipeline::StepResult& step) override {
+    for (pipeline::RunObserver* observer : observers_) {
+      observer->on_frame(index, frame, step);
+    }
+  }
   void on_step(std::size_t index, const pipeline::StepResult& step) override {
-    writer_.on_step(index, step);
+    for (pipeline::RunObserver* observer : observers_) {
+      observer->on_step(index, step);
+    }
     draw(index);
   }
   void on_frame_error(std::size_t index, double timestamp, const std::string& message) override {
-    writer_.on_frame_error(index, timestamp, message);
+    for (pipeline::RunObserver* observer : observers_) {
+      observer->on_frame_error(index, timestamp, message);
+    }
     draw(index);
   }
   void done() const {
@@ -62,11 +102,31 @@ class RunProgress : public pipeline::RunObserver {
     std::fflush(stderr);
   }
 
-  pipeline::RunWriter& writer_;
+  std::vector<pipeline::RunObserver*> observers_;
   std::size_t first_;
   std::size_t total_;
   bool draw_;
 };
+
+// FILE.ply and, next to it, FILE.png: the map from above with the run's trajectory (and the
+// ground truth over the run's time span when the dataset has it).
+void write_map(const viz::VoxelMap& map, const std::string& method, const io::Trajectory& run,
+               const io::Trajectory& truth, const std::filesystem::path& ply) {
+  const std::vector<viz::MapPoint> points = map.points();
+  viz::write_ply(ply, points);
+  std::vector<viz::LabelledPath> paths;
+  if (!truth.empty()) {
+    paths.push_back({"ground truth", viz::positions_of(truth), viz::kGroundTruthColor});
+  }
+  paths.push_back({method, viz::positions_of(run), viz::path_color(0)});
+  const std::filesystem::path png = std::filesystem::path(ply).replace_extension(".png");
+  if (!cv::imwrite(png.string(),
+                   viz::render_map_top_down(points, map.config().voxel_size_m, paths))) {
+    throw InputError("cannot write " + png.string());
+  }
+  std::printf("wrote %s (%zu points in %.3f m voxels, %zu dropped) and %s\n", ply.c_str(),
+              points.size(), map.config().voxel_size_m, map.points_dropped(), png.c_str());
+}
 
 int run_run(const RunOptions& opt) {
   cv::setNumThreads(opt.threads);
@@ -82,7 +142,24 @@ int run_run(const RunOptions& opt) {
   const auto estimator = pipeline::make_estimator(opt.method, cfg.method, T0, opt.seed);
 
   pipeline::RunWriter writer(opt.out);
-  RunProgress progress(writer, range.begin, end > range.begin ? end - range.begin : 0);
+  std::vector<pipeline::RunObserver*> observers = {&writer};
+  std::optional<viz::OverlayRecorder> recorder;
+  if (!opt.overlay.video.empty() || !opt.overlay.png_dir.empty()) {
+    viz::OverlayConfig overlay;
+    overlay.gate_probability = cfg.method.ekf.icm.gate_probability;
+    overlay.intensity = cfg.method.vro.features.intensity;
+    recorder.emplace(opt.overlay, overlay);
+    observers.push_back(&*recorder);
+    estimator->set_record_features(true);
+  }
+  std::optional<viz::VoxelMap> map;
+  std::optional<MapBuilder> map_builder;
+  if (!opt.map.empty()) {
+    map.emplace(opt.map_config, cfg.method.vro.features.intensity);
+    map_builder.emplace(*map);
+    observers.push_back(&*map_builder);
+  }
+  RunProgress progress(observers, range.begin, end > range.begin ? end - range.begin : 0);
   const pipeline::RunSummary summary =
       pipeline::run_sequence(*dataset, *estimator, range, progress);
   progress.done();
@@ -93,6 +170,14 @@ int run_run(const RunOptions& opt) {
   extra["first_frame"] = range.begin;
   extra["threads"] = opt.threads;
   extra["config"] = config::config_to_json(cfg);
+  if (recorder) {
+    recorder->finish();
+    extra["overlay"] = {{"video", opt.overlay.video.string()},
+                        {"codec", recorder->codec()},
+                        {"png_dir", opt.overlay.png_dir.string()},
+                        {"frames", recorder->frames_written()},
+                        {"ms_per_frame", recorder->ms_per_frame()}};
+  }
   writer.finish(summary, extra);
 
   std::printf(
@@ -104,6 +189,26 @@ int run_run(const RunOptions& opt) {
     std::printf("%zu resets, mean map size %.1f features\n", summary.resets, summary.mean_map_size);
   }
   std::printf("wrote %s/{trajectory.txt, log.jsonl, summary.json}\n", opt.out.c_str());
+  if (recorder) {
+    std::printf("overlay: %zu frames, %.2f ms/frame to draw and write", recorder->frames_written(),
+                recorder->ms_per_frame());
+    if (!opt.overlay.video.empty()) {
+      std::printf(", video %s (%s)", opt.overlay.video.c_str(), recorder->codec().c_str());
+    }
+    if (!opt.overlay.png_dir.empty()) {
+      std::printf(", PNGs in %s", opt.overlay.png_dir.c_str());
+    }
+    std::printf("\n");
+  }
+  if (map) {
+    const io::Trajectory& run = writer.trajectory();
+    const io::Trajectory truth =
+        dataset->ground_truth() && !run.empty()
+            ? viz::poses_between(*dataset->ground_truth(), run.front().timestamp,
+                                 run.back().timestamp, cfg.method.pipeline.max_time_difference_s)
+            : io::Trajectory{};
+    write_map(*map, summary.method, run, truth, opt.map);
+  }
   return 0;
 }
 
@@ -127,6 +232,21 @@ Subcommand add_run_command(CLI::App& app) {
   cmd->add_option("--threads", opt->threads,
                   "Threads OpenCV may use (1 = one core, as the timing targets; 0 = all)")
       ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  cmd->add_option("--video", opt->overlay.video,
+                  "Overlay video of every step (.mp4: H.264, or MPEG-4 if H.264 is missing; "
+                  ".avi: MJPG): the image with the predicted features and search ellipses, "
+                  "the X-Z trajectory and map, the pass ratio and resets");
+  cmd->add_option("--frames-png", opt->overlay.png_dir,
+                  "Folder for the overlay of every step as frame_NNNNNN.png");
+  cmd->add_option("--video-fps", opt->overlay.fps, "Frames per second of --video")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--map", opt->map,
+                  "Terrain map: the frames' points at the run's poses, one per voxel, as "
+                  "binary PLY, plus a top-down PNG with the trajectory next to it (FILE.png)");
+  cmd->add_option("--voxel-size", opt->map_config.voxel_size_m, "Voxel size of --map [m]")
+      ->check(CLI::Range(0.001, 10.0))
       ->capture_default_str();
   return {cmd, [opt] { return run_run(*opt); }};
 }

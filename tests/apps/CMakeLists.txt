@@ -1,3 +1,3 @@
-ekfslam_add_test(test_cli SOURCES test_cli.cpp DEPS ekfslam::sim ekfslam::io)
+ekfslam_add_test(test_cli SOURCES test_cli.cpp DEPS ekfslam::sim ekfslam::io opencv_videoio)
 add_dependencies(test_cli ekfslam)
 target_compile_definitions(test_cli PRIVATE EKFSLAM_BINARY="$<TARGET_FILE:ekfslam>")

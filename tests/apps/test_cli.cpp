@@ -9,6 +9,9 @@
 #include <iterator>
 #include <string>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
 #include "ekfslam/io/tof_folder_writer.hpp"
 #include "support/test_data.hpp"
 #include "support/wall_dataset.hpp"
@@ -171,6 +174,84 @@ TEST(Cli, RunAndEvalMistakesAreNamed) {
                            (data / "groundtruth.txt").string());
   EXPECT_NE(no_gt.exit_code, 0);
   EXPECT_TRUE(contains(no_gt.output, "missing.txt")) << no_gt.output;
+}
+
+TEST(Cli, RunWritesTheOverlayVideoItsFramesAndTheTerrainMap) {
+  test::ScratchDir dir("cli_viz");
+  const auto data = dir.path() / "wall";
+  test::write_wall_dataset(data, 8);
+  const auto out = dir.path() / "ekf-fr";
+  const Result r =
+      run("run " + data.string() + " --method ekf-fr --out " + out.string() + " --video " +
+          (out / "overlay.mp4").string() + " --frames-png " + (out / "png").string() + " --map " +
+          (out / "map.ply").string() + " --voxel-size 0.1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "overlay: 8 frames")) << r.output;
+  cv::VideoCapture video((out / "overlay.mp4").string());
+  ASSERT_TRUE(video.isOpened());
+  int frames = 0;
+  cv::Mat image, first_png = cv::imread((out / "png" / "frame_000000.png").string());
+  while (video.read(image)) {
+    EXPECT_EQ(image.size(), first_png.size());
+    ++frames;
+  }
+  EXPECT_EQ(frames, 8);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_TRUE(
+        std::filesystem::exists(out / "png" / ("frame_00000" + std::to_string(i) + ".png")));
+  }
+  std::ifstream ply(out / "map.ply", std::ios::binary);
+  std::string magic, format, comment, element, vertex;
+  std::size_t vertices = 0;
+  std::getline(ply, magic);
+  std::getline(ply, format);
+  std::getline(ply, comment);
+  ply >> element >> vertex >> vertices;
+  EXPECT_EQ(magic, "ply");
+  EXPECT_EQ(format, "format binary_little_endian 1.0");
+  EXPECT_GT(vertices, 50u);  // the wall, in 10 cm voxels
+  EXPECT_TRUE(contains(r.output, std::to_string(vertices) + " points in 0.100 m voxels"))
+      << r.output;
+  EXPECT_FALSE(cv::imread((out / "map.png").string()).empty());
+  std::ifstream summary(out / "summary.json");
+  const std::string text((std::istreambuf_iterator<char>(summary)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(text, "\"overlay\"")) << text;
+
+  // vro has no map: its overlay draws the VRO inliers.
+  const Result vro =
+      run("run " + data.string() + " --method vro --out " + (dir.path() / "vro").string() +
+          " --frames-png " + (dir.path() / "vro" / "png").string());
+  ASSERT_EQ(vro.exit_code, 0) << vro.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "vro" / "png" / "frame_000007.png"));
+  const Result gif = run("run " + data.string() + " --out " + (dir.path() / "o").string() +
+                         " --video " + (dir.path() / "o.gif").string());
+  EXPECT_EQ(gif.exit_code, 1) << gif.output;
+  EXPECT_TRUE(contains(gif.output, ".mp4")) << gif.output;
+}
+
+TEST(Cli, PlotDrawsTrajectoriesInBothViewsAndNamesItsMistakes) {
+  test::ScratchDir dir("cli_plot");
+  const auto data = dir.path() / "wall";
+  test::write_wall_dataset(data, 5);
+  const auto vro_out = dir.path() / "vro";
+  ASSERT_EQ(run("run " + data.string() + " --method vro --out " + vro_out.string()).exit_code, 0);
+  const std::string gt = (data / "groundtruth.txt").string();
+  const std::string est = (vro_out / "trajectory.txt").string();
+  const auto plots = dir.path() / "plots";
+  const Result r = run("plot --gt " + gt + " --est " + est + " --est " + gt + " --label vro" +
+                       " --label copy --out " + plots.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* file : {"top_down.png", "side.png"}) {
+    const cv::Mat image = cv::imread((plots / file).string());
+    EXPECT_FALSE(image.empty()) << file;
+  }
+  const Result labels = run("plot --est " + est + " --label a --label b --out " + plots.string());
+  EXPECT_EQ(labels.exit_code, 1) << labels.output;
+  EXPECT_TRUE(contains(labels.output, "--label")) << labels.output;
+  const Result missing = run("plot --est " + (dir.path() / "none.txt").string() + " --out x");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_TRUE(contains(missing.output, "none.txt")) << missing.output;
 }
 
 TEST(Cli, ConfigDumpReadsBackAndBadKeysAreNamed) {
