@@ -1,7 +1,8 @@
 // `ekfslam plot [--gt GT.txt] --est A.txt [--est B.txt ...] [--label L ...] --out DIR`:
 // the trajectories together as DIR/top_down.png (X–Z, equal scale) and DIR/side.png
 // (Z against height), with axes in metres and a legend. The ground truth is drawn over the
-// time span of the estimates, or whole with --full-gt.
+// time span of the estimates, or whole with --full-gt. With --map FILE.ply also
+// DIR/map_top_down.png: the trajectories over the terrain map (the paper's Fig. 4–5).
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,6 +18,8 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/io/trajectory.hpp"
 #include "ekfslam/viz/colors.hpp"
+#include "ekfslam/viz/map_image.hpp"
+#include "ekfslam/viz/ply_writer.hpp"
 #include "ekfslam/viz/trajectory_plot.hpp"
 
 namespace ekfslam::app {
@@ -28,6 +31,8 @@ struct PlotOptions {
   std::vector<std::string> labels;
   std::string out;
   bool full_gt = false;
+  std::string map;  // a terrain map (ekfslam run --map) to draw them over
+  double voxel_size_m = 0.05;
 };
 
 // A file's label: its name without extension, or its folder's name for the
@@ -80,6 +85,14 @@ int run_plot(const PlotOptions& opt) {
     }
     std::printf("wrote %s\n", file.c_str());
   }
+  if (!opt.map.empty()) {  // the paper's Fig. 4-5: every trajectory over one terrain map
+    const std::filesystem::path file = out / "map_top_down.png";
+    if (!cv::imwrite(file.string(),
+                     viz::render_map_top_down(viz::read_ply(opt.map), opt.voxel_size_m, paths))) {
+      throw InputError("cannot write " + file.string());
+    }
+    std::printf("wrote %s\n", file.c_str());
+  }
   return 0;
 }
 
@@ -98,6 +111,13 @@ Subcommand add_plot_command(CLI::App& app) {
                   "Legend label of each --est, in order (default: the file name, or the "
                   "folder name for DIR/trajectory.txt)");
   cmd->add_option("--out", opt->out, "Output folder (created if missing)")->required();
+  cmd->add_option("--map", opt->map,
+                  "Terrain map of `ekfslam run --map` (PLY): also DIR/map_top_down.png, the "
+                  "trajectories over the map seen from above")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--voxel-size", opt->voxel_size_m, "The map's voxel size [m] (its point size)")
+      ->check(CLI::Range(0.001, 10.0))
+      ->capture_default_str();
   cmd->add_flag("--full-gt", opt->full_gt,
                 "Draw all of the ground truth (default: only over the estimates' time span)");
   return {cmd, [opt] { return run_plot(*opt); }};

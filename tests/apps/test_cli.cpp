@@ -246,6 +246,16 @@ TEST(Cli, PlotDrawsTrajectoriesInBothViewsAndNamesItsMistakes) {
     const cv::Mat image = cv::imread((plots / file).string());
     EXPECT_FALSE(image.empty()) << file;
   }
+  // Over a terrain map, as the paper's Fig. 4-5.
+  const auto map = dir.path() / "map.ply";
+  ASSERT_EQ(run("run " + data.string() + " --method vro --out " + (dir.path() / "m").string() +
+                " --map " + map.string())
+                .exit_code,
+            0);
+  const Result over_map = run("plot --gt " + gt + " --est " + est + " --map " + map.string() +
+                              " --out " + plots.string());
+  ASSERT_EQ(over_map.exit_code, 0) << over_map.output;
+  EXPECT_FALSE(cv::imread((plots / "map_top_down.png").string()).empty());
   const Result labels = run("plot --est " + est + " --label a --label b --out " + plots.string());
   EXPECT_EQ(labels.exit_code, 1) << labels.output;
   EXPECT_TRUE(contains(labels.output, "--label")) << labels.output;

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -14,83 +13,47 @@
 namespace ekfslam::viz {
 namespace {
 
-struct ParsedPly {
-  std::vector<std::string> header;
-  std::size_t vertices = 0;
-  std::vector<MapPoint> points;  // colour: red channel; green and blue checked equal
-  bool grey = true;
-  std::size_t trailing_bytes = 0;
-};
-
-// An independent reader of what write_ply promises: the header line by line, then
-// 15 bytes per vertex (3 little-endian float32, 3 uint8).
-ParsedPly parse_ply(const std::filesystem::path& path) {
+// The file as bytes.
+std::string file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  ParsedPly ply;
-  std::string line;
-  while (std::getline(in, line)) {
-    ply.header.push_back(line);
-    if (line.rfind("element vertex ", 0) == 0) {
-      ply.vertices = std::stoul(line.substr(15));
-    }
-    if (line == "end_header") {
-      break;
-    }
-  }
-  for (std::size_t i = 0; i < ply.vertices; ++i) {
-    std::array<unsigned char, 15> bytes{};
-    in.read(reinterpret_cast<char*>(bytes.data()), bytes.size());
-    if (!in) {
-      break;
-    }
-    MapPoint p;
-    for (int axis = 0; axis < 3; ++axis) {
-      const std::uint32_t bits =
-          std::uint32_t{bytes[4 * axis]} | (std::uint32_t{bytes[4 * axis + 1]} << 8) |
-          (std::uint32_t{bytes[4 * axis + 2]} << 16) | (std::uint32_t{bytes[4 * axis + 3]} << 24);
-      float value = 0.0f;
-      std::memcpy(&value, &bits, 4);
-      p.p_world(axis) = value;
-    }
-    p.intensity = bytes[12];
-    ply.grey = ply.grey && bytes[13] == bytes[12] && bytes[14] == bytes[12];
-    ply.points.push_back(p);
-  }
-  ply.trailing_bytes = static_cast<std::size_t>(
-      std::distance(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
-  return ply;
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TEST(PlyWriter, RoundTripsHeaderPointsAndColours) {
+TEST(PlyWriter, WritesTheDocumentedLayoutAndReadsItBack) {
   ::ekfslam::test::ScratchDir dir("viz_ply");
   const std::vector<MapPoint> points = {
       {Vec3(1.5, -2.25, 3.0), 0}, {Vec3(-0.125, 1e-3, 42.0), 255}, {Vec3(0.0, 0.0, -7.75), 128}};
-  write_ply(dir.path() / "map.ply", points);
-  const ParsedPly ply = parse_ply(dir.path() / "map.ply");
-  const std::vector<std::string> expected_header = {"ply",
-                                                    "format binary_little_endian 1.0",
-                                                    "comment written by ekfslam",
-                                                    "element vertex 3",
-                                                    "property float x",
-                                                    "property float y",
-                                                    "property float z",
-                                                    "property uchar red",
-                                                    "property uchar green",
-                                                    "property uchar blue",
-                                                    "end_header"};
-  EXPECT_EQ(ply.header, expected_header);
-  ASSERT_EQ(ply.points.size(), points.size());
+  const auto path = dir.path() / "map.ply";
+  write_ply(path, points);
+
+  // The bytes: the header of docs/formats.md, then 15 bytes per point, little-endian.
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\ncomment written by ekfslam\nelement vertex 3\n"
+      "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+      "property uchar green\nproperty uchar blue\nend_header\n";
+  const std::string bytes = file_bytes(path);
+  ASSERT_EQ(bytes.size(), header.size() + 3 * 15);
+  EXPECT_EQ(bytes.substr(0, header.size()), header);
+  const std::string first = bytes.substr(header.size(), 15);
+  EXPECT_EQ(first.substr(0, 4), std::string("\x00\x00\xc0\x3f", 4));  // 1.5f
+  EXPECT_EQ(first.substr(4, 4), std::string("\x00\x00\x10\xc0", 4));  // -2.25f
+  EXPECT_EQ(first.substr(12, 3), std::string("\x00\x00\x00", 3));     // grey 0
+  EXPECT_EQ(bytes.substr(header.size() + 27, 3), "\xff\xff\xff");     // grey 255
+
+  const std::vector<MapPoint> back = read_ply(path);
+  ASSERT_EQ(back.size(), points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    EXPECT_TRUE(ply.points[i].p_world.isApprox(points[i].p_world.cast<float>().cast<double>()))
-        << i;
-    EXPECT_EQ(ply.points[i].intensity, points[i].intensity);
+    EXPECT_EQ(back[i].p_world, points[i].p_world.cast<float>().cast<double>()) << i;
+    EXPECT_EQ(back[i].intensity, points[i].intensity);
   }
-  EXPECT_TRUE(ply.grey);
-  EXPECT_EQ(ply.trailing_bytes, 0u);
 
   write_ply(dir.path() / "empty.ply", {});
-  EXPECT_EQ(parse_ply(dir.path() / "empty.ply").vertices, 0u);
+  EXPECT_TRUE(read_ply(dir.path() / "empty.ply").empty());
   EXPECT_THROW(write_ply("/proc/no/such/dir/map.ply", points), InputError);
+  std::ofstream(dir.path() / "short.ply", std::ios::binary) << bytes.substr(0, bytes.size() - 1);
+  EXPECT_THROW(read_ply(dir.path() / "short.ply"), InputError);
+  std::ofstream(dir.path() / "ascii.ply") << "ply\nformat ascii 1.0\n";
+  EXPECT_THROW(read_ply(dir.path() / "ascii.ply"), InputError);
 }
 
 VoxelMapConfig voxels_of(double size_m) {

@@ -1,6 +1,6 @@
 #pragma once
-// Writes map points as a binary little-endian PLY (the format of Stanford's range scans,
-// read by MeshLab, CloudCompare, Open3D):
+// Writes (and reads back) map points as a binary little-endian PLY (the format of Stanford's range
+// scans, read by MeshLab, CloudCompare, Open3D):
 //
 //   ply
 //   format binary_little_endian 1.0
@@ -26,5 +26,10 @@ namespace ekfslam::viz {
 
 /// Throws InputError naming the file when it cannot be written.
 void write_ply(const std::filesystem::path& path, const std::vector<MapPoint>& points);
+
+/// Reads a file of exactly this layout (comments and the order of nothing else may vary):
+/// the points with their red value as intensity. Throws InputError naming the file when it
+/// cannot be read, is not such a PLY, or is shorter than its header says.
+std::vector<MapPoint> read_ply(const std::filesystem::path& path);
 
 }  // namespace ekfslam::viz
