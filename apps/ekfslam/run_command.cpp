@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "ekfslam/config/config.hpp"
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
@@ -46,13 +47,19 @@ class MapBuilder : public pipeline::RunObserver {
  public:
   explicit MapBuilder(viz::VoxelMap& map) : map_(map) {}
   void on_frame(std::size_t, const io::Frame& frame, const pipeline::StepResult& step) override {
+    const core::TimePoint start = core::now();
     map_.add_frame(frame, step.T_world_cam);
+    total_ms_ += core::ms_since(start);
+    ++frames_;
   }
+  double ms_per_frame() const { return frames_ > 0 ? total_ms_ / frames_ : 0.0; }
   void on_step(std::size_t, const pipeline::StepResult&) override {}
   void on_frame_error(std::size_t, double, const std::string&) override {}
 
  private:
   viz::VoxelMap& map_;
+  double total_ms_ = 0.0;
+  std::size_t frames_ = 0;
 };
 
 // Tells every observer (the run's files first) and, when stderr is a terminal, draws a
@@ -110,8 +117,9 @@ class RunProgress : public pipeline::RunObserver {
 
 // FILE.ply and, next to it, FILE.png: the map from above with the run's trajectory (and the
 // ground truth over the run's time span when the dataset has it).
-void write_map(const viz::VoxelMap& map, const std::string& method, const io::Trajectory& run,
-               const io::Trajectory& truth, const std::filesystem::path& ply) {
+void write_map(const viz::VoxelMap& map, double ms_per_frame, const std::string& method,
+               const io::Trajectory& run, const io::Trajectory& truth,
+               const std::filesystem::path& ply) {
   const std::vector<viz::MapPoint> points = map.points();
   viz::write_ply(ply, points);
   std::vector<viz::LabelledPath> paths;
@@ -124,8 +132,9 @@ void write_map(const viz::VoxelMap& map, const std::string& method, const io::Tr
                    viz::render_map_top_down(points, map.config().voxel_size_m, paths))) {
     throw InputError("cannot write " + png.string());
   }
-  std::printf("wrote %s (%zu points in %.3f m voxels, %zu dropped) and %s\n", ply.c_str(),
-              points.size(), map.config().voxel_size_m, map.points_dropped(), png.c_str());
+  std::printf("wrote %s (%zu points in %.3f m voxels, %zu dropped; %.2f ms/frame to add) and %s\n",
+              ply.c_str(), points.size(), map.config().voxel_size_m, map.points_dropped(),
+              ms_per_frame, png.c_str());
 }
 
 int run_run(const RunOptions& opt) {
@@ -207,7 +216,7 @@ int run_run(const RunOptions& opt) {
             ? viz::poses_between(*dataset->ground_truth(), run.front().timestamp,
                                  run.back().timestamp, cfg.method.pipeline.max_time_difference_s)
             : io::Trajectory{};
-    write_map(*map, summary.method, run, truth, opt.map);
+    write_map(*map, map_builder->ms_per_frame(), summary.method, run, truth, opt.map);
   }
   return 0;
 }
@@ -234,9 +243,14 @@ Subcommand add_run_command(CLI::App& app) {
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
   cmd->add_option("--video", opt->overlay.video,
-                  "Overlay video of every step (.mp4: H.264, or MPEG-4 if H.264 is missing; "
-                  ".avi: MJPG): the image with the predicted features and search ellipses, "
-                  "the X-Z trajectory and map, the pass ratio and resets");
+                  "Overlay video of every step (.mp4 or .avi): the image with the predicted "
+                  "features and search ellipses, the X-Z trajectory and map, the pass ratio "
+                  "and resets");
+  cmd->add_option("--video-codec", opt->overlay.mp4_codec,
+                  "Codec of a .mp4: mp4v (MPEG-4, ~3 ms CPU a frame) or avc1 (H.264, ~10x "
+                  "the CPU, smaller, plays in browsers); .avi is MJPG")
+      ->check(CLI::IsMember({"mp4v", "avc1"}))
+      ->capture_default_str();
   cmd->add_option("--frames-png", opt->overlay.png_dir,
                   "Folder for the overlay of every step as frame_NNNNNN.png");
   cmd->add_option("--video-fps", opt->overlay.fps, "Frames per second of --video")

@@ -42,17 +42,19 @@ std::size_t frames_read_back(const std::filesystem::path& video, cv::Size& size)
   return n;
 }
 
-TEST(OverlayRecorder, AnMp4VideoHasOneFramePerStepAndReadsBack) {
+TEST(OverlayRecorder, AnMp4VideoHasOneFramePerStepAndReadsBackInBothCodecs) {
   ::ekfslam::test::ScratchDir dir("viz_video");
-  const std::filesystem::path video = dir.path() / "run.mp4";
-  OverlayRecorder recorder({video, {}, 10.0}, OverlayConfig{});
-  const cv::Size size = record(recorder);
-  EXPECT_EQ(recorder.frames_written(), static_cast<std::size_t>(kFrames));
-  EXPECT_TRUE(recorder.codec() == "avc1" || recorder.codec() == "mp4v") << recorder.codec();
-  cv::Size read_size;
-  EXPECT_EQ(frames_read_back(video, read_size), static_cast<std::size_t>(kFrames));
-  EXPECT_EQ(read_size, size);
-  EXPECT_GT(recorder.ms_per_frame(), 0.0);
+  for (const std::string codec : {"mp4v", "avc1"}) {  // both write on Debian 12's OpenCV
+    const std::filesystem::path video = dir.path() / ("run_" + codec + ".mp4");
+    OverlayRecorder recorder({video, {}, 10.0, codec}, OverlayConfig{});
+    const cv::Size size = record(recorder);
+    EXPECT_EQ(recorder.frames_written(), static_cast<std::size_t>(kFrames));
+    EXPECT_EQ(recorder.codec(), codec);
+    cv::Size read_size;
+    EXPECT_EQ(frames_read_back(video, read_size), static_cast<std::size_t>(kFrames)) << codec;
+    EXPECT_EQ(read_size, size);
+    EXPECT_GT(recorder.ms_per_frame(), 0.0);
+  }
 }
 
 TEST(OverlayRecorder, AnAviVideoAndPngFramesToo) {
@@ -76,6 +78,8 @@ TEST(OverlayRecorder, AnUnknownVideoTypeOrBadFpsIsRejectedBeforeTheRun) {
   EXPECT_THROW(OverlayRecorder({dir.path() / "run.gif", {}, 10.0}, OverlayConfig{}), InputError);
   EXPECT_THROW(OverlayRecorder({dir.path() / "run.mp4", {}, 0.0}, OverlayConfig{}), ConfigError);
   EXPECT_THROW(OverlayRecorder({{}, "/proc/no/such/dir", 10.0}, OverlayConfig{}), InputError);
+  EXPECT_THROW(OverlayRecorder({dir.path() / "run.mp4", {}, 10.0, "xvid"}, OverlayConfig{}),
+               ConfigError);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdio>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -14,23 +15,22 @@
 namespace ekfslam::viz {
 namespace {
 
-struct Codec {
-  const char* name;
-  int fourcc;
-};
-
-int fourcc(const char* name) {
+int fourcc(const std::string& name) {
   return cv::VideoWriter::fourcc(name[0], name[1], name[2], name[3]);
 }
 
-/// The codecs to try for a file, best first.
-std::vector<Codec> codecs_for(const std::filesystem::path& video) {
+/// The fourccs to try for a file, the requested one first.
+std::vector<std::string> codecs_for(const std::filesystem::path& video,
+                                    const std::string& mp4_codec) {
   const std::string ext = video.extension().string();
   if (ext == ".mp4") {
-    return {{"avc1", fourcc("avc1")}, {"mp4v", fourcc("mp4v")}};
+    if (mp4_codec != "mp4v" && mp4_codec != "avc1") {
+      throw ConfigError("video codec '" + mp4_codec + "': must be mp4v or avc1");
+    }
+    return {mp4_codec, mp4_codec == "mp4v" ? "avc1" : "mp4v"};
   }
   if (ext == ".avi") {
-    return {{"MJPG", fourcc("MJPG")}};
+    return {"MJPG"};
   }
   throw InputError("--video " + video.string() + ": the file must end in .mp4 or .avi");
 }
@@ -43,7 +43,7 @@ OverlayRecorder::OverlayRecorder(RecorderOutputs outputs, const OverlayConfig& c
   require_config(outputs_.fps > 0.0 && outputs_.fps <= 1000.0, "video fps", "in (0, 1000]",
                  outputs_.fps);
   if (!outputs_.video.empty()) {
-    codecs_for(outputs_.video);  // the extension is checked before the run starts
+    codecs_for(outputs_.video, outputs_.mp4_codec);  // checked before the run starts
   }
   if (!outputs_.png_dir.empty()) {
     std::error_code error;
@@ -55,9 +55,9 @@ OverlayRecorder::OverlayRecorder(RecorderOutputs outputs, const OverlayConfig& c
 }
 
 void OverlayRecorder::open_video(const cv::Size& size) {
-  for (const Codec& codec : codecs_for(outputs_.video)) {
-    if (video_.open(outputs_.video.string(), cv::CAP_FFMPEG, codec.fourcc, outputs_.fps, size)) {
-      codec_ = codec.name;
+  for (const std::string& codec : codecs_for(outputs_.video, outputs_.mp4_codec)) {
+    if (video_.open(outputs_.video.string(), cv::CAP_FFMPEG, fourcc(codec), outputs_.fps, size)) {
+      codec_ = codec;
       size_ = size;
       return;
     }

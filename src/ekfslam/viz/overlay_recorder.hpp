@@ -2,10 +2,12 @@
 // Records the overlay of every step of a run (viz/overlay.hpp) into a video and/or a folder
 // of PNGs, as a pipeline::RunObserver.
 //
-// Video: Debian 12's OpenCV 4.6 writes MP4 through FFmpeg; checked here, both fourcc avc1
-// (H.264, libx264) and mp4v (MPEG-4 Part 2) write files that cv::VideoCapture reads back
-// frame for frame. `.mp4` uses avc1 (smaller files, plays everywhere) and falls back to mp4v
-// when avc1 cannot open; `.avi` uses MJPG.
+// Video: Debian 12's OpenCV 4.6 writes MP4 through FFmpeg; checked here, both fourcc mp4v
+// (MPEG-4 Part 2) and avc1 (H.264 by libx264) write files that cv::VideoCapture reads back
+// frame for frame. `.mp4` uses mp4v by default: measured on 100 overlays of 1120×480 it takes
+// ~3 ms of CPU a frame, avc1 ~34 ms (files ~2.5× smaller, and the one browsers play), which
+// on a 2-core machine slows the run itself down. The other is tried when the requested one
+// cannot open. `.avi` uses MJPG.
 
 #include <opencv2/videoio.hpp>
 
@@ -19,15 +21,17 @@
 namespace ekfslam::viz {
 
 struct RecorderOutputs {
-  std::filesystem::path video;    ///< .mp4 or .avi; empty = no video
-  std::filesystem::path png_dir;  ///< frame_NNNNNN.png per step; empty = no PNGs
-  double fps = 10.0;              ///< frames per second of the video
+  std::filesystem::path video;     ///< .mp4 or .avi; empty = no video
+  std::filesystem::path png_dir;   ///< frame_NNNNNN.png per step; empty = no PNGs
+  double fps = 10.0;               ///< frames per second of the video
+  std::string mp4_codec = "mp4v";  ///< fourcc of a .mp4: mp4v or avc1
 };
 
 class OverlayRecorder : public pipeline::RunObserver {
  public:
   /// Creates the PNG folder. Throws InputError when it cannot be created or the video's
-  /// extension is not .mp4 or .avi, ConfigError for fps ≤ 0 or an invalid overlay config.
+  /// extension is not .mp4 or .avi, ConfigError for fps ≤ 0, an unknown mp4 codec or an
+  /// invalid overlay config.
   OverlayRecorder(RecorderOutputs outputs, const OverlayConfig& config);
 
   /// Renders and writes the step. The video is opened at the first frame (its size is the
