@@ -28,6 +28,7 @@ demo: build
 bench: build
 	@$(BUILD_DIR)/bench/bench_core
 	@$(BUILD_DIR)/bench/bench_vro
+	@$(BUILD_DIR)/bench/bench_viz
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -7,3 +7,9 @@ add_executable(bench_vro bench_vro.cpp)
 target_link_libraries(bench_vro PRIVATE ekfslam::frontend ekfslam::sim ekfslam::io benchmark::benchmark)
 target_compile_definitions(bench_vro PRIVATE EKFSLAM_DEFAULT_DATA_DIR="${EKFSLAM_DATA_DIR}")
 ekfslam_set_warnings(bench_vro)
+
+add_executable(bench_viz bench_viz.cpp)
+target_link_libraries(bench_viz PRIVATE ekfslam::viz ekfslam::pipeline ekfslam::sim ekfslam::io
+  opencv_videoio benchmark::benchmark)
+target_compile_definitions(bench_viz PRIVATE EKFSLAM_DEFAULT_DATA_DIR="${EKFSLAM_DATA_DIR}")
+ekfslam_set_warnings(bench_viz)
