@@ -21,8 +21,10 @@ struct BenchmarkOptions {
   std::string suite = "real";
   std::string data;
   std::vector<std::string> methods;
-  std::size_t runs = 3;
+  std::size_t runs = 0;  // 0: the suite's default (real 3, paper-table1 10)
   std::size_t jobs = 2;
+  std::vector<std::string> scenarios;
+  std::size_t frames = 0;
   std::string config_file;
   std::string out;
 };
@@ -51,7 +53,11 @@ int run_benchmark(const BenchmarkOptions& opt) {
   benchmark::SuiteOptions options;
   options.data_dir = opt.data;
   options.methods = opt.methods;
-  options.runs = opt.runs;
+  options.runs = opt.runs > 0 ? opt.runs : (opt.suite == "paper-table1" ? 10 : 3);
+  options.simulation.scenarios = opt.scenarios;
+  if (opt.frames > 0) {
+    options.simulation.max_frames = opt.frames;
+  }
   options.parallel_jobs = opt.jobs;
   options.out_dir = opt.out;
   if (!opt.config_file.empty()) {
@@ -80,7 +86,8 @@ Subcommand add_benchmark_command(CLI::App& app) {
       "benchmark",
       "Run methods over a suite of sequences; write table.md, table.csv and results.json");
   cmd->add_option("--suite", opt->suite,
-                  "Suite: real = every dataset found under --data, every method")
+                  "Suite: real = every dataset found under --data, every method; paper-table1 = "
+                  "the paper's eight loops simulated, vro, ekf, ekf-fr, laid out as its Table I")
       ->check(CLI::IsMember(benchmark::suite_names()))
       ->capture_default_str();
   cmd->add_option("--data", opt->data, "Folder searched for datasets (suite real)");
@@ -89,9 +96,17 @@ Subcommand add_benchmark_command(CLI::App& app) {
                   "cv-rgbd-icp, cv-fast-icp)")
       ->delimiter(',');
   cmd->add_option("--runs", opt->runs,
-                  "Runs (seeds 0..N-1) of each method with randomness; baselines run once")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+                  "Runs (seeds 0..N-1) of each method with randomness, default 3 (real) or 10 "
+                  "(paper-table1); baselines run once")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--scenarios", opt->scenarios,
+                  "paper-table1: comma-separated scenarios (default all eight; see simulate "
+                  "--list)")
+      ->delimiter(',');
+  cmd->add_option("--frames", opt->frames,
+                  "paper-table1: simulate only the first N frames of each loop (quick checks; "
+                  "no EPEN then)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--jobs", opt->jobs,
                   "Jobs run in parallel, each on one thread (ms/frame stay comparable)")
       ->check(CLI::Range(1, 256))

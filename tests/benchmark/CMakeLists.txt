@@ -1,1 +1,2 @@
-ekfslam_add_test(test_benchmark SOURCES test_benchmark.cpp DEPS ekfslam::benchmark ekfslam::sim)
+ekfslam_add_test(test_benchmark SOURCES test_benchmark.cpp test_paper_table1.cpp
+  DEPS ekfslam::benchmark ekfslam::sim)

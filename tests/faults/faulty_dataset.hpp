@@ -32,6 +32,9 @@ class FaultyDataset final : public io::Dataset {
   const std::optional<io::Trajectory>& ground_truth() const override {
     return dataset_->ground_truth();
   }
+  const std::filesystem::path& ground_truth_file() const override {
+    return dataset_->ground_truth_file();
+  }
   std::string camera_source() const override { return dataset_->camera_source(); }
 
  private:

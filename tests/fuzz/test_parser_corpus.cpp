@@ -32,7 +32,7 @@ std::vector<fs::path> corpus_files(const std::string& target) {
   return files;
 }
 
-void PrintTo(const ParserTarget& target, std::ostream* os) {
+[[maybe_unused]] void PrintTo(const ParserTarget& target, std::ostream* os) {
   *os << target.name;
 }
 

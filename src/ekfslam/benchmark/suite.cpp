@@ -2,6 +2,7 @@
 
 #include <system_error>
 
+#include "ekfslam/benchmark/paper_table1.hpp"
 #include "ekfslam/benchmark/tables.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
@@ -49,16 +50,28 @@ SuiteReport run_real_suite(SuiteReport report, const JobCallback& on_finished) {
   return report;
 }
 
+// Suite `paper-table1`: the paper's eight loops, simulated into out_dir/data, with vro, ekf
+// and ekf-fr by default.
+SuiteReport run_paper_table1_suite(SuiteReport report, const JobCallback& on_finished) {
+  const SuiteOptions& o = report.options;
+  create_out_dir(o.out_dir);
+  report.sequences = simulate_paper_sequences(o.out_dir / "data", o.simulation, o.parallel_jobs);
+  report.jobs = plan_jobs(report.sequences.size(), o.methods, o.runs);
+  run_and_summarize(report, on_finished);
+  report.files = write_tables(report);
+  return report;
+}
+
 }  // namespace
 
 std::vector<std::string> suite_names() {
-  return {"real"};
+  return {"real", "paper-table1"};
 }
 
 SuiteReport run_suite(const std::string& suite, SuiteOptions options,
                       const JobCallback& on_finished) {
   if (options.methods.empty()) {
-    options.methods = pipeline::method_names();
+    options.methods = suite == "paper-table1" ? paper_table1_methods() : pipeline::method_names();
   }
   for (const std::string& method : options.methods) {
     pipeline::method_uses_seed(method);  // throws ConfigError naming the known methods
@@ -75,6 +88,9 @@ SuiteReport run_suite(const std::string& suite, SuiteOptions options,
   report.options = options;
   if (suite == "real") {
     return run_real_suite(std::move(report), on_finished);
+  }
+  if (suite == "paper-table1") {
+    return run_paper_table1_suite(std::move(report), on_finished);
   }
   std::string known;
   for (const std::string& name : suite_names()) {

@@ -3,14 +3,17 @@
 // tables. A suite plans jobs, the generic runner (job_runner.hpp) runs them, aggregate()
 // summarizes them and the writers (tables.hpp) write table.md, table.csv, results.json.
 //
-//   real   every dataset with ground truth (or without: timing and failures only) found
-//          under --data, every method
+//   real          every dataset with ground truth (or without: timing and failures only)
+//                 found under --data, every method
+//   paper-table1  the paper's eight loops simulated (paper_table1.hpp), vro, ekf, ekf-fr
 //
 // A new suite adds its name to suite_names() and a branch to run_suite() that builds its
 // sequences (recorded or simulated) and writes its tables.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,13 @@ namespace ekfslam::benchmark {
 /// The suites `ekfslam benchmark --suite` accepts.
 std::vector<std::string> suite_names();
 
+/// What a simulated suite (paper-table1) renders.
+struct SimulatedSequences {
+  std::vector<std::string> scenarios;     ///< empty: all of the suite's, in its order
+  std::uint64_t sensor_seed = 0;          ///< the noise of the one rendering of each loop
+  std::optional<std::size_t> max_frames;  ///< only the first N frames of each loop (tests)
+};
+
 struct SuiteOptions {
   std::filesystem::path data_dir;    ///< where the real suite looks for sequences
   std::vector<std::string> methods;  ///< empty: every method (pipeline::method_names())
@@ -29,7 +39,8 @@ struct SuiteOptions {
   std::size_t parallel_jobs = 2;
   std::filesystem::path out_dir;  ///< the tables; the runs in out_dir/runs/
   config::Config config;
-  SequenceSearch search;  ///< search.dataset is taken from config.dataset
+  SequenceSearch search;          ///< search.dataset is taken from config.dataset
+  SimulatedSequences simulation;  ///< paper-table1: rendered into out_dir/data/
 };
 
 struct SuiteReport {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ekfslam/benchmark/paper_table1.hpp"
 #include "ekfslam/core/error.hpp"
 
 namespace ekfslam::benchmark {
@@ -267,7 +268,8 @@ nlohmann::json results_json(const SuiteReport& report) {
 std::vector<fs::path> write_tables(const SuiteReport& report) {
   const fs::path& dir = report.options.out_dir;
   const std::vector<std::pair<fs::path, std::string>> files = {
-      {dir / "table.md", markdown_table(report)},
+      {dir / "table.md", (report.suite == "paper-table1" ? paper_table1_markdown(report) : "") +
+                             markdown_table(report)},
       {dir / "table.csv", csv_table(report)},
       {dir / "results.json", results_json(report).dump(2) + "\n"},
   };

@@ -1,0 +1,185 @@
+#include "ekfslam/benchmark/paper_table1.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "ekfslam/benchmark/tables.hpp"
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/io/dataset.hpp"
+#include "ekfslam/sim/simulation.hpp"
+
+namespace ekfslam::benchmark {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The paper's Table I averages (SPEC §9).
+constexpr double kPaperEpenVro = 7.10, kPaperEpenEkf = 4.45, kPaperEpenEkfFr = 2.34;
+constexpr double kPaperEpenrEkf = 27.0, kPaperEpenrEkfFr = 60.9;
+
+std::string fixed(double value, int decimals) {
+  if (!std::isfinite(value)) {
+    return "–";
+  }
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+const MethodRow* find_row(const SuiteReport& report, std::size_t sequence,
+                          const std::string& method) {
+  for (const MethodRow& row : report.rows) {
+    if (row.sequence == sequence && row.method == method) {
+      return &row;
+    }
+  }
+  return nullptr;
+}
+
+double mean_of(const MethodRow* row, const Statistic MethodRow::*field) {
+  return row != nullptr ? (row->*field).mean : std::nan("");
+}
+
+/// EPEN reduction of `epen` relative to vro's, in percent.
+double epenr(double epen_vro, double epen) {
+  return 100.0 * (epen_vro - epen) / epen_vro;
+}
+
+double average(const std::vector<double>& values) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const double v : values) {
+    if (std::isfinite(v)) {
+      sum += v, ++n;
+    }
+  }
+  return n > 0 ? sum / static_cast<double>(n) : std::nan("");
+}
+
+}  // namespace
+
+std::vector<std::string> paper_table1_methods() {
+  return {"vro", "ekf", "ekf-fr"};
+}
+
+std::vector<Sequence> simulate_paper_sequences(const fs::path& data_dir,
+                                               const SimulatedSequences& simulation,
+                                               std::size_t parallel_jobs) {
+  std::vector<const sim::Scenario*> scenarios;
+  if (simulation.scenarios.empty()) {
+    for (const sim::Scenario& s : sim::scenarios()) {
+      scenarios.push_back(&s);
+    }
+  } else {
+    for (const std::string& name : simulation.scenarios) {
+      scenarios.push_back(&sim::find_scenario(name));  // throws for an unknown one
+    }
+  }
+  // One rendering per loop, spread over the workers (each builds its own scene).
+  std::atomic<std::size_t> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  const auto work = [&] {
+    for (std::size_t i = next++; i < scenarios.size(); i = next++) {
+      try {
+        const fs::path dir = data_dir / scenarios[i]->name;
+        fs::remove_all(dir);
+        sim::SimulationOptions options;
+        options.seed = simulation.sensor_seed;
+        options.max_frames = simulation.max_frames;
+        sim::simulate(*scenarios[i], dir, options);
+      } catch (...) {
+        const std::lock_guard lock(error_mutex);
+        if (!error) {
+          error = std::current_exception();
+        }
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  const std::size_t n_workers = std::max<std::size_t>(1, std::min(parallel_jobs, scenarios.size()));
+  for (std::size_t w = 0; w < n_workers; ++w) {
+    workers.emplace_back(work);
+  }
+  for (std::thread& t : workers) {
+    t.join();
+  }
+  if (error) {
+    std::rethrow_exception(error);
+  }
+  std::vector<Sequence> sequences;
+  const SequenceSearch search;
+  for (const sim::Scenario* s : scenarios) {
+    const auto dataset = io::open_dataset(data_dir / s->name);
+    Sequence sequence = describe_sequence(*dataset, s->name, search.loop_max_gap_ratio);
+    sequences.push_back(std::move(sequence));
+  }
+  return sequences;
+}
+
+std::string paper_table1_markdown(const SuiteReport& report) {
+  std::string md = "## Table I (the paper's layout)\n\n";
+  md +=
+      "EPEN [%] mean (std) over the runs; EPENR [%] = reduction of the mean EPEN relative to "
+      "vro; ATE RMSE [m] and RPE [m/s] means. Path lengths from the ground truth.\n\n";
+  md +=
+      "| # | loop | length [m] | EPEN vro | EPEN ekf | EPEN ekf-fr | EPENR ekf | EPENR ekf-fr "
+      "| ATE vro | ATE ekf | ATE ekf-fr | RPE vro | RPE ekf | RPE ekf-fr | resets ekf-fr |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<double> epen[3], ate[3], rpe[3], reduction_ekf, reduction_ekf_fr;
+  std::size_t fr_better = 0, compared = 0;
+  const std::vector<std::string> methods = paper_table1_methods();
+  for (std::size_t s = 0; s < report.sequences.size(); ++s) {
+    const Sequence& sequence = report.sequences[s];
+    const MethodRow* rows[3];
+    for (int m = 0; m < 3; ++m) {
+      rows[m] = find_row(report, s, methods[static_cast<std::size_t>(m)]);
+      epen[m].push_back(mean_of(rows[m], &MethodRow::epen_pct));
+      ate[m].push_back(mean_of(rows[m], &MethodRow::ate_rmse_m));
+      rpe[m].push_back(mean_of(rows[m], &MethodRow::rpe_trans_m_per_s));
+    }
+    const double r_ekf = epenr(epen[0].back(), epen[1].back());
+    const double r_fr = epenr(epen[0].back(), epen[2].back());
+    reduction_ekf.push_back(r_ekf);
+    reduction_ekf_fr.push_back(r_fr);
+    if (std::isfinite(epen[1].back()) && std::isfinite(epen[2].back())) {
+      ++compared;
+      fr_better += epen[2].back() < epen[1].back() ? 1 : 0;
+    }
+    const std::string number = sequence.name.substr(sequence.name.find_last_of('-') + 1);
+    md += "| " + number + " | " + sequence.name + " | " + fixed(sequence.gt_path_length_m, 2);
+    for (int m = 0; m < 3; ++m) {
+      md += " | " + (rows[m] ? format_statistic(rows[m]->epen_pct, 2) : std::string("–"));
+    }
+    md += " | " + fixed(r_ekf, 1) + " | " + fixed(r_fr, 1);
+    for (int m = 0; m < 3; ++m) {
+      md += " | " + fixed(ate[m].back(), 3);
+    }
+    for (int m = 0; m < 3; ++m) {
+      md += " | " + fixed(rpe[m].back(), 4);
+    }
+    md += " | " + fixed(mean_of(rows[2], &MethodRow::resets), 1) + " |\n";
+  }
+  md += "| | **average** | | **" + fixed(average(epen[0]), 2) + "** | **" +
+        fixed(average(epen[1]), 2) + "** | **" + fixed(average(epen[2]), 2) + "** | **" +
+        fixed(average(reduction_ekf), 1) + "** | **" + fixed(average(reduction_ekf_fr), 1) +
+        "** | " + fixed(average(ate[0]), 3) + " | " + fixed(average(ate[1]), 3) + " | " +
+        fixed(average(ate[2]), 3) + " | " + fixed(average(rpe[0]), 4) + " | " +
+        fixed(average(rpe[1]), 4) + " | " + fixed(average(rpe[2]), 4) + " | |\n";
+  md += "| | paper (Table I) | | " + fixed(kPaperEpenVro, 2) + " | " + fixed(kPaperEpenEkf, 2) +
+        " | " + fixed(kPaperEpenEkfFr, 2) + " | " + fixed(kPaperEpenrEkf, 1) + " | " +
+        fixed(kPaperEpenrEkfFr, 1) + " | | | | | | | |\n\n";
+  const double ratio = 100.0 * average(epen[2]) / average(epen[0]);
+  md += "Targets: ekf-fr below ekf on " + std::to_string(fr_better) + " of " +
+        std::to_string(compared) + " loops (target: all); ekf-fr's average EPEN is " +
+        fixed(ratio, 1) + " % of vro's (target ≤ 33 %; the paper: 33 %).\n\n";
+  return md;
+}
+
+}  // namespace ekfslam::benchmark
