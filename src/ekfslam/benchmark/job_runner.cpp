@@ -55,9 +55,8 @@ JobResult run_job(const Sequence& sequence, const Job& job, const RunnerOptions&
         pipeline::make_estimator(job.method, cfg.method, T0, job.seed.value_or(0));
     pipeline::RunWriter writer(result.run_dir);
     result.summary = pipeline::run_sequence(*dataset, *estimator, all, writer);
-    nlohmann::json extra;
+    nlohmann::json extra = pipeline::dataset_provenance(*dataset);  // for `ekfslam report`
     extra["seed"] = job.seed ? nlohmann::json(*job.seed) : nlohmann::json(nullptr);
-    extra["dataset"] = dataset->root().string();
     extra["threads"] = 1;
     extra["config"] = config::config_to_json(cfg);
     writer.finish(result.summary, extra);
