@@ -11,6 +11,7 @@ FUZZ_SECONDS ?= 60
 
 # A sanitizer finding exits with 86, so that no test mistakes it for an expected exit code.
 SANITIZER_ENV = ASAN_OPTIONS=exitcode=86:detect_leaks=1:check_initialization_order=1:strict_init_order=1 \
+                LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp \
                 UBSAN_OPTIONS=exitcode=86:print_stacktrace=1
 
 .PHONY: all deps test-deps configure build test test-asan fuzz demo bench format clean
