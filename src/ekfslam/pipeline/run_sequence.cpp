@@ -180,13 +180,13 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
       summary.resets += step.filter->reset ? 1 : 0;
       summary.mean_map_size += static_cast<double>(step.filter->map_size);
     }
-    for (const auto& [stage, ms] : step.ms_per_stage) {
+    for (const auto& stage_time : step.ms_per_stage) {  // clang 14 cannot capture a binding
       auto it = std::find_if(stage_sums.begin(), stage_sums.end(),
-                             [&](const auto& s) { return s.first == stage; });
+                             [&](const auto& s) { return s.first == stage_time.first; });
       if (it == stage_sums.end()) {
-        stage_sums.emplace_back(stage, ms);
+        stage_sums.push_back(stage_time);
       } else {
-        it->second += ms;
+        it->second += stage_time.second;
       }
     }
     observer.on_frame(i, *frame, step);
