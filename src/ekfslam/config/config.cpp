@@ -143,10 +143,14 @@ class YamlReader {
 
   void check_unknown_keys() const {
     const Level& level = stack_.back();
+    const std::vector<std::string> known(level.visited.begin(), level.visited.end());
     for (const auto& kv : level.node) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) {  // e.g. `? [a, b]`: a list or mapping used as a key
+        fail(level.path.empty() ? "(top level)" : level.path,
+             "has a key that is not a plain name (known here: " + join(known) + ")");
+      }
+      const std::string& key = kv.first.Scalar();
       if (!level.visited.count(key)) {
-        std::vector<std::string> known(level.visited.begin(), level.visited.end());
         fail(qualified(key), "is not a configuration key (known here: " + join(known) + ")");
       }
     }

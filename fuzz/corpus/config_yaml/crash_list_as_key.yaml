@@ -1,0 +1,3 @@
+dataset:
+  ? [format]
+  : tum
