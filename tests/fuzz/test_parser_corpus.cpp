@@ -15,6 +15,12 @@
 #include "fuzz/parser_inputs.hpp"
 
 namespace ekfslam::fuzz {
+
+// Test names and messages show a target by its name (found by argument-dependent lookup).
+void PrintTo(const ParserTarget& target, std::ostream* os) {
+  *os << target.name;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -30,10 +36,6 @@ std::vector<fs::path> corpus_files(const std::string& target) {
   }
   std::sort(files.begin(), files.end());
   return files;
-}
-
-[[maybe_unused]] void PrintTo(const ParserTarget& target, std::ostream* os) {
-  *os << target.name;
 }
 
 enum class Outcome { parsed, input_error, config_error };
