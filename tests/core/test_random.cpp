@@ -46,6 +46,13 @@ TEST(RandomSource, DrawsHaveTheirDistributionsMoments) {
   EXPECT_THROW(rng.uniform_index(0), std::invalid_argument);
 }
 
+TEST(SplitMix64, MatchesTheReferenceGenerator) {
+  // splitmix64 seeded with 0: its first output is the finalizer of the golden-ratio step.
+  EXPECT_EQ(splitmix64(0x9E3779B97F4A7C15ULL), 0xE220A8397B1DCDAFULL);
+  EXPECT_EQ(splitmix64(0), 0u);
+  EXPECT_NE(splitmix64(1), splitmix64(2));
+}
+
 TEST(RandomSource, SplitIsDeterministic) {
   RandomSource a(5), b(5);
   RandomSource sa = a.split();

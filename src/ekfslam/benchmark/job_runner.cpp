@@ -1,11 +1,10 @@
 #include "ekfslam/benchmark/job_runner.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <exception>
 #include <mutex>
-#include <thread>
 
+#include "ekfslam/benchmark/parallel_for.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
@@ -85,29 +84,16 @@ std::vector<JobResult> run_jobs(const std::vector<Sequence>& sequences,
     }
   }
   std::vector<JobResult> results(jobs.size());
-  std::atomic<std::size_t> next{0};
   std::size_t finished = 0;
   std::mutex report;
-  auto work = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      results[i] = run_job(sequences[jobs[i].sequence], jobs[i], options);
-      const std::lock_guard<std::mutex> lock(report);
-      ++finished;
-      if (on_finished) {
-        on_finished(sequences[jobs[i].sequence], results[i], finished, jobs.size());
-      }
+  parallel_for(jobs.size(), options.parallel_jobs, [&](std::size_t i) {
+    results[i] = run_job(sequences[jobs[i].sequence], jobs[i], options);
+    const std::lock_guard<std::mutex> lock(report);
+    ++finished;
+    if (on_finished) {
+      on_finished(sequences[jobs[i].sequence], results[i], finished, jobs.size());
     }
-  };
-  const std::size_t workers =
-      std::min(options.parallel_jobs, std::max<std::size_t>(jobs.size(), 1));
-  std::vector<std::thread> threads;
-  for (std::size_t w = 1; w < workers; ++w) {
-    threads.emplace_back(work);
-  }
-  work();  // the calling thread is a worker too
-  for (std::thread& t : threads) {
-    t.join();
-  }
+  });
   return results;
 }
 

@@ -1,13 +1,8 @@
 #include "ekfslam/benchmark/paper_table1.hpp"
 
-#include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <exception>
-#include <mutex>
-#include <thread>
 
+#include "ekfslam/benchmark/parallel_for.hpp"
 #include "ekfslam/benchmark/tables.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/io/dataset.hpp"
@@ -23,13 +18,9 @@ namespace {
 constexpr double kPaperEpenVro = 7.10, kPaperEpenEkf = 4.45, kPaperEpenEkfFr = 2.34;
 constexpr double kPaperEpenrEkf = 27.0, kPaperEpenrEkfFr = 60.9;
 
+/// One value as the tables print it: fixed decimals, "–" when undefined.
 std::string fixed(double value, int decimals) {
-  if (!std::isfinite(value)) {
-    return "–";
-  }
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
+  return format_statistic(statistic({value}), decimals);
 }
 
 const MethodRow* find_row(const SuiteReport& report, std::size_t sequence,
@@ -51,15 +42,9 @@ double epenr(double epen_vro, double epen) {
   return 100.0 * (epen_vro - epen) / epen_vro;
 }
 
+/// Mean of the defined values (NaN when there are none).
 double average(const std::vector<double>& values) {
-  double sum = 0.0;
-  std::size_t n = 0;
-  for (const double v : values) {
-    if (std::isfinite(v)) {
-      sum += v, ++n;
-    }
-  }
-  return n > 0 ? sum / static_cast<double>(n) : std::nan("");
+  return statistic(values).mean;
 }
 
 }  // namespace
@@ -82,37 +67,14 @@ std::vector<Sequence> simulate_paper_sequences(const fs::path& data_dir,
     }
   }
   // One rendering per loop, spread over the workers (each builds its own scene).
-  std::atomic<std::size_t> next{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
-  const auto work = [&] {
-    for (std::size_t i = next++; i < scenarios.size(); i = next++) {
-      try {
-        const fs::path dir = data_dir / scenarios[i]->name;
-        fs::remove_all(dir);
-        sim::SimulationOptions options;
-        options.seed = simulation.sensor_seed;
-        options.max_frames = simulation.max_frames;
-        sim::simulate(*scenarios[i], dir, options);
-      } catch (...) {
-        const std::lock_guard lock(error_mutex);
-        if (!error) {
-          error = std::current_exception();
-        }
-      }
-    }
-  };
-  std::vector<std::thread> workers;
-  const std::size_t n_workers = std::max<std::size_t>(1, std::min(parallel_jobs, scenarios.size()));
-  for (std::size_t w = 0; w < n_workers; ++w) {
-    workers.emplace_back(work);
-  }
-  for (std::thread& t : workers) {
-    t.join();
-  }
-  if (error) {
-    std::rethrow_exception(error);
-  }
+  parallel_for(scenarios.size(), parallel_jobs, [&](std::size_t i) {
+    const fs::path dir = data_dir / scenarios[i]->name;
+    fs::remove_all(dir);
+    sim::SimulationOptions options;
+    options.seed = simulation.sensor_seed;
+    options.max_frames = simulation.max_frames;
+    sim::simulate(*scenarios[i], dir, options);
+  });
   std::vector<Sequence> sequences;
   const SequenceSearch search;
   for (const sim::Scenario* s : scenarios) {

@@ -10,6 +10,14 @@
 
 namespace ekfslam::core {
 
+/// splitmix64's finalizer: a bijective 64-bit mix, for deriving independent seeds and hashes
+/// (e.g. one seed per frame from a run's seed) without a shared generator.
+constexpr std::uint64_t splitmix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 class RandomSource {
  public:
   explicit RandomSource(std::uint64_t seed) : engine_(seed) {}

@@ -186,16 +186,13 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
   filter::predict(state_, vro.T_prev_cur, vro.covariance);
   icm = filter::find_individually_compatible_matches(
       state_, map_descriptors_, vro_.current_features(), camera, config_.icm, config_.update);
-  std::vector<bool> visible_now(state_.feature_count(), false);
-  for (const filter::PredictedFeature& visible : icm.predicted_visible) {
-    visible_now[visible.feature] = true;
+  // SPEC §6: every feature counts one more step out of view, and those predicted visible
+  // restart their count (record_predicted_visible sets it to 0).
+  for (filter::FeatureInfo& feature : state_.features) {
+    feature.record_out_of_view();
   }
-  for (std::size_t i = 0; i < state_.feature_count(); ++i) {  // SPEC §6
-    if (visible_now[i]) {
-      state_.features[i].record_predicted_visible();
-    } else {
-      state_.features[i].record_out_of_view();
-    }
+  for (const filter::PredictedFeature& visible : icm.predicted_visible) {
+    state_.features[visible.feature].record_predicted_visible();
   }
   diag.predicted_visible = icm.predicted_visible.size();
   diag.icms = icm.matches.size();

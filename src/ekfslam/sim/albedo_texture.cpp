@@ -4,19 +4,22 @@
 #include <array>
 #include <cmath>
 
+#include "ekfslam/core/random.hpp"
+
 namespace ekfslam::sim {
 namespace {
 
-std::uint64_t mix(std::uint64_t z) {  // splitmix64's finalizer
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+using core::splitmix64;
+
+/// The hash of lattice point (i, j).
+std::uint64_t lattice_hash(std::int64_t i, std::int64_t j, std::uint64_t seed) {
+  return splitmix64(seed ^ splitmix64(static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL +
+                                      static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4FULL));
 }
 
+/// Uniform in [0, 1) at lattice point (i, j).
 double lattice(std::int64_t i, std::int64_t j, std::uint64_t seed) {
-  const std::uint64_t h = mix(seed ^ mix(static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL +
-                                         static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4FULL));
-  return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
+  return static_cast<double>(lattice_hash(i, j, seed) >> 11) * (1.0 / 9007199254740992.0);
 }
 
 double fade(double t) {
@@ -57,9 +60,7 @@ double cell_noise(double x, double y, std::uint64_t seed) {
   std::uint64_t best_hash = 0;
   for (std::int64_t dj = -1; dj <= 1; ++dj) {
     for (std::int64_t di = -1; di <= 1; ++di) {
-      const std::uint64_t h =
-          mix(seed ^ mix(static_cast<std::uint64_t>(i + di) * 0x9E3779B97F4A7C15ULL +
-                         static_cast<std::uint64_t>(j + dj) * 0xC2B2AE3D27D4EB4FULL));
+      const std::uint64_t h = lattice_hash(i + di, j + dj, seed);
       // The cell's jittered centre from two 16-bit fields of the hash.
       const double cx = static_cast<double>(i + di) + static_cast<double>(h & 0xFFFF) / 65536.0;
       const double cy =
@@ -86,22 +87,19 @@ double albedo(const Material& material, const Vec3& p, const Vec3& n, double foo
   }
   double sum = 0.0, total = 0.0;
   std::uint64_t octave_seed = material.seed;
-  for (const Octave& o : kSmoothOctaves) {
-    octave_seed = mix(octave_seed + 0x632BE59BD9B4E019ULL);
-    total += o.weight;
-    if (const double visible = visibility(o.wavelength, footprint); visible > 0.0) {
-      sum +=
-          visible * o.weight * (value_noise(s / o.wavelength, t / o.wavelength, octave_seed) - 0.5);
+  // Each octave with its own seed; the smooth ones first, then the mosaics.
+  const auto add_octaves = [&](const auto& octaves,
+                               double (*noise)(double, double, std::uint64_t)) {
+    for (const Octave& o : octaves) {
+      octave_seed = splitmix64(octave_seed + 0x632BE59BD9B4E019ULL);
+      total += o.weight;
+      if (const double visible = visibility(o.wavelength, footprint); visible > 0.0) {
+        sum += visible * o.weight * (noise(s / o.wavelength, t / o.wavelength, octave_seed) - 0.5);
+      }
     }
-  }
-  for (const Octave& o : kCellOctaves) {
-    octave_seed = mix(octave_seed + 0x632BE59BD9B4E019ULL);
-    total += o.weight;
-    if (const double visible = visibility(o.wavelength, footprint); visible > 0.0) {
-      sum +=
-          visible * o.weight * (cell_noise(s / o.wavelength, t / o.wavelength, octave_seed) - 0.5);
-    }
-  }
+  };
+  add_octaves(kSmoothOctaves, &value_noise);
+  add_octaves(kCellOctaves, &cell_noise);
   // sum/total is within ±0.5 and mostly within ±0.15: stretch it to the material's contrast.
   const double texture = std::tanh(4.0 * sum / total);
   return std::clamp(material.albedo * (1.0 + material.contrast * texture), 0.02, 1.0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "ekfslam/core/error.hpp"
@@ -10,32 +11,36 @@
 namespace ekfslam::sim {
 namespace {
 
-Scenario outdoor(int number, double length, double aspect, std::vector<double> amplitudes,
-                 std::vector<double> phases, double roughness, const std::string& what) {
+/// The fields every scenario has: "paper-<kind>-<number>", its description, length,
+/// aspect, roughness, and a scene seed of its own.
+Scenario paper_scenario(SceneKind kind, int number, double length, double aspect, double roughness,
+                        const std::string& what) {
+  const char* kind_name = kind == SceneKind::indoor ? "indoor" : "outdoor";
+  char length_text[32];
+  std::snprintf(length_text, sizeof length_text, "%.2f", length);
   Scenario s;
-  s.name = "paper-outdoor-" + std::to_string(number);
-  s.description = "outdoor loop of " + std::to_string(length).substr(0, 5) + " m, " + what;
-  s.kind = SceneKind::outdoor;
+  s.name = std::string("paper-") + kind_name + "-" + std::to_string(number);
+  s.description = std::string(kind_name) + " loop of " + length_text + " m, " + what;
+  s.kind = kind;
   s.loop_length_m = length;
   s.shape.aspect = aspect;
+  s.scene_seed = (kind == SceneKind::indoor ? 2000 : 1000) + static_cast<std::uint64_t>(number);
+  s.roughness = roughness;
+  return s;
+}
+
+Scenario outdoor(int number, double length, double aspect, std::vector<double> amplitudes,
+                 std::vector<double> phases, double roughness, const std::string& what) {
+  Scenario s = paper_scenario(SceneKind::outdoor, number, length, aspect, roughness, what);
   s.shape.harmonic_amplitudes = std::move(amplitudes);
   s.shape.harmonic_phases = std::move(phases);
-  s.scene_seed = 1000 + static_cast<std::uint64_t>(number);
-  s.roughness = roughness;
   return s;
 }
 
 Scenario indoor(int number, double length, double aspect, double roughness,
                 const std::string& what) {
-  Scenario s;
-  s.name = "paper-indoor-" + std::to_string(number);
-  s.description = "indoor loop of " + std::to_string(length).substr(0, 5) + " m, " + what;
-  s.kind = SceneKind::indoor;
-  s.loop_length_m = length;
-  s.shape.aspect = aspect;
-  s.shape.superellipse_exponent = 4.0;
-  s.scene_seed = 2000 + static_cast<std::uint64_t>(number);
-  s.roughness = roughness;
+  Scenario s = paper_scenario(SceneKind::indoor, number, length, aspect, roughness, what);
+  s.shape.superellipse_exponent = 4.0;  // a rounded rectangle
   return s;
 }
 

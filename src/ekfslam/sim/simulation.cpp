@@ -8,10 +8,8 @@
 namespace ekfslam::sim {
 
 core::RandomSource frame_noise_source(std::uint64_t seed, std::size_t index) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(index) + 1;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return core::RandomSource(z ^ (z >> 31));
+  return core::RandomSource(
+      core::splitmix64(seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(index) + 1));
 }
 
 SimulationStats simulate(const Scenario& scenario, const std::filesystem::path& out_dir,
