@@ -20,4 +20,10 @@ if(EKFSLAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12's flow analysis under -fsanitize reports -Wmaybe-uninitialized inside libstdc++
+  # itself (std::regex's std::function states), which -Werror turns into a failed build; the
+  # Release build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
