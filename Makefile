@@ -54,6 +54,7 @@ bench: build
 	@$(BUILD_DIR)/bench/bench_core
 	@$(BUILD_DIR)/bench/bench_vro
 	@$(BUILD_DIR)/bench/bench_viz
+	@$(BUILD_DIR)/bench/bench_sim
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')

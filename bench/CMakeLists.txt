@@ -13,3 +13,7 @@ target_link_libraries(bench_viz PRIVATE ekfslam::viz ekfslam::pipeline ekfslam::
   opencv_videoio benchmark::benchmark)
 target_compile_definitions(bench_viz PRIVATE EKFSLAM_DEFAULT_DATA_DIR="${EKFSLAM_DATA_DIR}")
 ekfslam_set_warnings(bench_viz)
+
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE ekfslam::sim benchmark::benchmark)
+ekfslam_set_warnings(bench_sim)

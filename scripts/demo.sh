@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The demo: simulates one indoor loop of the paper (paper-indoor-7, 16.45 m, SR4000-class
 # ToF frames with ground truth), runs vro, ekf and ekf-fr on it once each and prints their
-# EPEN / ATE / RPE table.
+# EPEN / ATE / RPE table and writes their HTML report.
 #   scripts/demo.sh BUILD_DIR
 set -euo pipefail
 build=${1:-build}
@@ -28,6 +28,9 @@ for method in vro ekf ekf-fr; do
     "$(value 'RPE trans rmse:')" "$(value 'RPE rot rmse:')" "${resets:--}" "$ms"
   rm -f "$out/$method.log"
 done
+"$bin" report "$out/vro" "$out/ekf" "$out/ekf-fr" --title "ekfslam demo: paper-indoor-7" \
+  --out "$out/report.html" > /dev/null
 echo
 echo "dataset (ToF folder with groundtruth.txt): $data/"
 echo "outputs (trajectory.txt, log.jsonl, summary.json per method): $out/"
+echo "report (open in a browser): $out/report.html"

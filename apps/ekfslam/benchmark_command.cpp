@@ -1,10 +1,12 @@
 // `ekfslam benchmark --suite real --data DIR [--methods LIST] [--runs N] [--jobs J] --out DIR`:
 // runs every method on every sequence found under DIR and writes table.md, table.csv and
-// results.json (src/ekfslam/benchmark/).
+// results.json (src/ekfslam/benchmark/), and report/SEQUENCE.html (src/ekfslam/report/).
 
 #include <opencv2/core/utility.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +15,8 @@
 #include "ekfslam/benchmark/suite.hpp"
 #include "ekfslam/benchmark/tables.hpp"
 #include "ekfslam/config/config.hpp"
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/report/html_report.hpp"
 
 namespace ekfslam::app {
 namespace {
@@ -46,6 +50,37 @@ void print_job(const benchmark::Sequence& sequence, const benchmark::JobResult& 
   std::fflush(stdout);
 }
 
+/// One HTML report per sequence (`ekfslam report` of its runs): the first run of each method
+/// that ran (seed 0, or the one run of a deterministic method), in the methods' order.
+/// Returns the files written; a report that cannot be built is a warning, not a failure of
+/// the benchmark, whose tables are already written.
+std::vector<std::filesystem::path> write_sequence_reports(const benchmark::SuiteReport& report) {
+  std::vector<std::filesystem::path> files;
+  for (std::size_t s = 0; s < report.sequences.size(); ++s) {
+    std::vector<std::filesystem::path> run_dirs;
+    for (const auto& r : report.results) {
+      if (r.job.sequence == s && r.ok() && r.job.seed.value_or(0) == 0) {
+        run_dirs.push_back(r.run_dir);
+      }
+    }
+    if (run_dirs.empty()) {
+      continue;
+    }
+    const benchmark::Sequence& sequence = report.sequences[s];
+    std::string file_name = sequence.name;
+    std::replace(file_name.begin(), file_name.end(), '/', '_');
+    const auto file = report.options.out_dir / "report" / (file_name + ".html");
+    try {
+      report::write_report(run_dirs, file, {.title = sequence.name + " — ekfslam benchmark"});
+      files.push_back(file);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "ekfslam: warning: no report of %s: %s\n", sequence.name.c_str(),
+                   e.what());
+    }
+  }
+  return files;
+}
+
 int run_benchmark(const BenchmarkOptions& opt) {
   // One OpenCV thread per estimator, so that ms/frame compare across methods; --jobs runs
   // independent jobs side by side instead.
@@ -70,6 +105,9 @@ int run_benchmark(const BenchmarkOptions& opt) {
   for (const auto& file : report.files) {
     std::printf("wrote %s\n", file.string().c_str());
   }
+  for (const auto& file : write_sequence_reports(report)) {
+    std::printf("wrote %s\n", file.string().c_str());
+  }
   if (report.failed_jobs() > 0) {
     std::fprintf(stderr, "ekfslam: error: %zu of %zu runs failed (see %s)\n", report.failed_jobs(),
                  report.jobs.size(), report.files.front().string().c_str());
@@ -84,7 +122,8 @@ Subcommand add_benchmark_command(CLI::App& app) {
   auto opt = std::make_shared<BenchmarkOptions>();
   CLI::App* cmd = app.add_subcommand(
       "benchmark",
-      "Run methods over a suite of sequences; write table.md, table.csv and results.json");
+      "Run methods over a suite of sequences; write table.md, table.csv, results.json and an "
+      "HTML report per sequence");
   cmd->add_option("--suite", opt->suite,
                   "Suite: real = every dataset found under --data, every method; paper-table1 = "
                   "the paper's eight loops simulated, vro, ekf, ekf-fr, laid out as its Table I")
@@ -114,7 +153,10 @@ Subcommand add_benchmark_command(CLI::App& app) {
   cmd->add_option("--config", opt->config_file,
                   "YAML configuration for every method (see config --dump)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", opt->out, "Output folder: the tables, and runs/ with every run")
+  cmd->add_option(
+         "--out", opt->out,
+         "Output folder: the tables, runs/ with every run, report/ with an HTML report per "
+         "sequence")
       ->required();
   return {cmd, [opt] { return run_benchmark(*opt); }};
 }

@@ -186,6 +186,16 @@ TEST(Cli, BenchmarkWritesItsTablesAndPrintsTheWallTime) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
   EXPECT_TRUE(std::filesystem::exists(out / "runs" / "wall" / "vro-seed1" / "trajectory.txt"));
+  // The sequence's HTML report: the first run of each method, not every seed.
+  const auto report = out / "report" / "wall.html";
+  EXPECT_TRUE(contains(r.output, "wrote " + report.string())) << r.output;
+  std::ifstream in(report);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(html, "<svg")) << html.substr(0, 2000);
+  EXPECT_TRUE(contains(html, "cv-icp")) << html.substr(0, 2000);
+  // Two runs of one method would be labelled "vro · <folder>".
+  EXPECT_TRUE(contains(html, "vro")) << html.substr(0, 2000);
+  EXPECT_FALSE(contains(html, "vro · ")) << "one run per method";
 }
 
 TEST(Cli, BenchmarkMistakesAreNamed) {
