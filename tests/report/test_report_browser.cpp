@@ -10,7 +10,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
-#include <regex>
 #include <string>
 
 #include "ekfslam/report/html_report.hpp"
@@ -95,11 +94,13 @@ class ReportInBrowser : public ::testing::Test {
   }
 
   static std::optional<std::string> page_error(const std::string& dom) {
-    std::smatch match;
-    if (std::regex_search(dom, match, std::regex(R"(data-page-error-message="([^"]*))"))) {
-      return match[1].str();
+    const std::string attribute = "data-page-error-message=\"";
+    const auto start = dom.find(attribute);
+    if (start == std::string::npos) {
+      return std::nullopt;
     }
-    return std::nullopt;
+    const auto value = start + attribute.size();
+    return dom.substr(value, dom.find('"', value) - value);
   }
 
   fs::path chromium_;
@@ -120,25 +121,22 @@ TEST_F(ReportInBrowser, LoadsWithoutErrorsAndKeepsEveryPlot) {
   EXPECT_EQ(plots, 8u);
   EXPECT_EQ(count_occurrences(dom, "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\""),
             plots);
-  const std::regex area(R"(<svg class="plot-area"[^>]*>([\s\S]*?)</svg>)");
-  std::size_t areas = 0;
-  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), area); it != std::sregex_iterator();
-       ++it, ++areas) {
-    const std::string inside = (*it)[1];
-    EXPECT_TRUE(inside.find("<polyline") != std::string::npos ||
-                inside.find("<rect") != std::string::npos)
-        << "plot " << areas << " is empty";
+  const auto areas = test::element_contents(dom, "<svg class=\"plot-area\"", "</svg>");
+  for (std::size_t i = 0; i < areas.size(); ++i) {
+    EXPECT_TRUE(areas[i].find("<polyline") != std::string::npos ||
+                areas[i].find("<rect") != std::string::npos)
+        << "plot " << i << " is empty";
   }
-  EXPECT_EQ(areas, plots);
+  EXPECT_EQ(areas.size(), plots);
 }
 
 TEST_F(ReportInBrowser, TheErrorMarkerCatchesFailures) {
   // The check above can fail: a script error and a blocked network image are marked.
   const std::string html = read_text_file(report_);
-  const std::string broken_script = std::regex_replace(
-      html, std::regex("</body>"), "<script>no_such_function();</script></body>");
-  const std::string network_image =
-      std::regex_replace(html, std::regex("<h1>"), "<img src=\"http://192.0.2.1/x.png\"><h1>");
+  std::string broken_script = html;
+  broken_script.insert(broken_script.find("</body>"), "<script>no_such_function();</script>");
+  std::string network_image = html;
+  network_image.insert(network_image.find("<h1>"), "<img src=\"http://192.0.2.1/x.png\">");
   for (const auto& [name, page] :
        {std::pair{"script", broken_script}, std::pair{"image", network_image}}) {
     const fs::path file = runs_->scratch() / (std::string(name) + ".html");
