@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
@@ -105,14 +106,21 @@ VroResult VisualRangeOdometry::failure(VroStatus status, VroResult result) const
 }
 
 VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSource& rng) {
+  const auto t0 = core::now();
+  FrameFeatures features = extractor_.extract(frame);
+  const double features_ms = core::ms_since(t0);
+  VroResult result = process_features(std::move(features), rng);
+  result.timing.features_ms = features_ms;
+  return result;
+}
+
+VroResult VisualRangeOdometry::process_features(FrameFeatures features, core::RandomSource& rng) {
   if (current_is_next_) {  // SPEC §2.1: the previous frame's features are kept
     previous_ = std::move(current_);
     has_previous_ = true;
   }
   VroResult result;
-  auto t0 = core::now();
-  current_ = extractor_.extract(frame);
-  result.timing.features_ms = core::ms_since(t0);
+  current_ = std::move(features);
   result.keypoints = current_.keypoints.size();
 
   const bool usable = current_.keypoints.size() >= config_.ransac.min_inliers;
@@ -131,7 +139,7 @@ VroResult VisualRangeOdometry::process(const io::Frame& frame, core::RandomSourc
   }
 
   // SPEC §2.3: match k−1 ↔ k.
-  t0 = core::now();
+  auto t0 = core::now();
   const std::vector<Match> matches =
       match_descriptors(previous_.descriptors, current_.descriptors, config_.matching);
   result.timing.matching_ms = core::ms_since(t0);

@@ -91,6 +91,11 @@ class VisualRangeOdometry {
   /// reference.
   VroResult process(const io::Frame& frame, core::RandomSource& rng);
 
+  /// The same for features extracted elsewhere (the feature-level simulation, sim/
+  /// feature_simulation.hpp): process(frame) is extract(frame), then this. Leaves
+  /// timing.features_ms at 0.
+  VroResult process_features(FrameFeatures features, core::RandomSource& rng);
+
   /// Features of the frame of the last process() call.
   const FrameFeatures& current_features() const { return current_; }
   /// Features of the reference frame that call matched against.

@@ -1,5 +1,7 @@
 #include "ekfslam/pipeline/ekf_slam.hpp"
 
+#include <utility>
+
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/filter/state_operations.hpp"
 #include "ekfslam/pipeline/step_from_vro.hpp"
@@ -67,7 +69,18 @@ EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlam
 StepResult EkfSlamEstimator::process(const io::Frame& frame) {
   // SPEC §4.A: visual-range odometry u_{k−1}, Q_{k−1}.
   const frontend::VroResult vro = vro_.process(frame, rng_);
-  StepResult step = step_from_vro(frame, vro, vro_.current_features(), records_features());
+  return run_step(frame.timestamp, vro, frame.camera);
+}
+
+StepResult EkfSlamEstimator::process_features(double timestamp, frontend::FrameFeatures features,
+                                              const camera::PinholeCamera& camera) {
+  const frontend::VroResult vro = vro_.process_features(std::move(features), rng_);  // SPEC §4.A
+  return run_step(timestamp, vro, camera);
+}
+
+StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResult& vro,
+                                      const camera::PinholeCamera& camera) {
+  StepResult step = step_from_vro(timestamp, vro, vro_.current_features(), records_features());
   FilterDiagnostics diag;
   filter::IndividualCompatibilityResult icm;  // the step's last search (SPEC §4.B)
   std::vector<std::size_t> inliers;           // its LIIs, then its HIIs
@@ -79,7 +92,7 @@ StepResult EkfSlamEstimator::process(const io::Frame& frame) {
     start_process(T_world_cam0_,
                   diagonal_pose_covariance(config_.initial_sigma_translation_m,
                                            config_.initial_sigma_rotation),
-                  features, all_indices(features.keypoints.size()), frame.camera, diag);
+                  features, all_indices(features.keypoints.size()), camera, diag);
     started_ = true;
   } else {
     const core::Pose T_world_previous = state_.T_world_cam();  // x̂_{k−1|k−1}: resets start here
@@ -87,22 +100,22 @@ StepResult EkfSlamEstimator::process(const io::Frame& frame) {
       reset_pending_ = with_reset_;  // SPEC §8: ekf-fr starts anew at the next good frame
     }
     if (reset_pending_ && vro.ok()) {
-      inliers = reset_and_rerun(frame, vro, T_world_previous, icm, diag);
+      inliers = reset_and_rerun(camera, vro, T_world_previous, icm, diag);
       diag.reset_reason = "vro_failure";
       reset_pending_ = false;
     } else {
       remove_obsolete_features(diag);                                     // SPEC §6
-      inliers = filter_step(frame, vro, icm, diag);                       // SPEC §4.B–E
+      inliers = filter_step(camera, vro, icm, diag);                      // SPEC §4.B–E
       if (with_reset_ && vro.ok() && !test_consistency(inliers, diag)) {  // SPEC §4.F, §5
-        inliers = reset_and_rerun(frame, vro, T_world_previous, icm, diag);
+        inliers = reset_and_rerun(camera, vro, T_world_previous, icm, diag);
         diag.reset_reason = "consistency";
       }
     }
-    if (restart_if_unhealthy(frame, vro, T_world_previous, diag)) {  // SPEC §8
+    if (restart_if_unhealthy(camera, vro, T_world_previous, diag)) {  // SPEC §8
       icm = {};  // its features are gone with the old map
       inliers.clear();
     } else {
-      add_new_features(frame, vro, icm, diag);  // SPEC §6
+      add_new_features(camera, vro, icm, diag);  // SPEC §6
     }
   }
   if (records_features()) {
@@ -176,11 +189,10 @@ void EkfSlamEstimator::remove_obsolete_features(FilterDiagnostics& diag) {
   diag.features_removed += obsolete.size();
 }
 
-std::vector<std::size_t> EkfSlamEstimator::filter_step(const io::Frame& frame,
+std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCamera& camera,
                                                        const frontend::VroResult& vro,
                                                        filter::IndividualCompatibilityResult& icm,
                                                        FilterDiagnostics& diag) {
-  const camera::PinholeCamera& camera = frame.camera;
   auto t = core::now();
   // SPEC §4.B: prediction and individually compatible matches.
   filter::predict(state_, vro.T_prev_cur, vro.covariance);
@@ -252,8 +264,9 @@ bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_f
 }
 
 std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
-    const io::Frame& frame, const frontend::VroResult& vro, const core::Pose& T_world_previous,
-    filter::IndividualCompatibilityResult& icm, FilterDiagnostics& diag) {
+    const camera::PinholeCamera& camera, const frontend::VroResult& vro,
+    const core::Pose& T_world_previous, filter::IndividualCompatibilityResult& icm,
+    FilterDiagnostics& diag) {
   // SPEC §5: a new process from x̂_{k−1|k−1}: the pose is kept, P holds the VRO pose-change
   // variances between k−1 and k, the map is re-initialized from frame k−1's VRO inliers.
   Mat7 P_pose = Mat7::Zero();
@@ -274,12 +287,13 @@ std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
   diag.ransac_ms = before.ransac_ms;
   diag.update_ms = before.update_ms;
   diag.consistency_ms = before.consistency_ms;
-  start_process(T_world_previous, P_pose, vro_.previous_features(), candidates, frame.camera, diag);
+  start_process(T_world_previous, P_pose, vro_.previous_features(), candidates, camera, diag);
   diag.reset = true;
-  return filter_step(frame, vro, icm, diag);  // step k again, in the new process
+  return filter_step(camera, vro, icm, diag);  // step k again, in the new process
 }
 
-bool EkfSlamEstimator::restart_if_unhealthy(const io::Frame& frame, const frontend::VroResult& vro,
+bool EkfSlamEstimator::restart_if_unhealthy(const camera::PinholeCamera& camera,
+                                            const frontend::VroResult& vro,
                                             const core::Pose& T_world_previous,
                                             FilterDiagnostics& diag) {
   const bool finite = state_.x.allFinite() && state_.P.allFinite();
@@ -298,13 +312,14 @@ bool EkfSlamEstimator::restart_if_unhealthy(const io::Frame& frame, const fronte
   for (const frontend::Match& m : vro.inlier_matches) {
     candidates.push_back(m.current);
   }
-  start_process(T, P_pose, vro_.current_features(), candidates, frame.camera, diag);
+  start_process(T, P_pose, vro_.current_features(), candidates, camera, diag);
   diag.reset = true;
   diag.reset_reason = finite ? "covariance" : "non_finite";
   return true;
 }
 
-void EkfSlamEstimator::add_new_features(const io::Frame& frame, const frontend::VroResult& vro,
+void EkfSlamEstimator::add_new_features(const camera::PinholeCamera& camera,
+                                        const frontend::VroResult& vro,
                                         const filter::IndividualCompatibilityResult& icm,
                                         FilterDiagnostics& diag) {
   std::vector<bool> in_map(vro_.current_features().keypoints.size(), false);
@@ -317,7 +332,7 @@ void EkfSlamEstimator::add_new_features(const io::Frame& frame, const frontend::
       candidates.push_back(m.current);
     }
   }
-  initialize_features(vro_.current_features(), candidates, frame.camera, diag);
+  initialize_features(vro_.current_features(), candidates, camera, diag);
 }
 
 }  // namespace ekfslam::pipeline

@@ -40,6 +40,12 @@ class EkfSlamEstimator : public Estimator {
   std::string name() const override { return with_reset_ ? "ekf-fr" : "ekf"; }
   StepResult process(const io::Frame& frame) override;
 
+  /// The same step for features extracted elsewhere (the feature-level simulation,
+  /// sim/feature_simulation.hpp), observed by `camera` at `timestamp`: process(frame) is
+  /// this with the frame's extracted features. The whole filter path runs as for a frame.
+  StepResult process_features(double timestamp, frontend::FrameFeatures features,
+                              const camera::PinholeCamera& camera);
+
  private:
   // SPEC §3, §5: a new filter process at T_world_cam with pose covariance P_pose, its map
   // initialized from `features` (the keypoints listed in `candidates`).
@@ -53,24 +59,29 @@ class EkfSlamEstimator : public Estimator {
                            const camera::PinholeCamera& camera, FilterDiagnostics& diag);
   // SPEC §6: obsolete features out.
   void remove_obsolete_features(FilterDiagnostics& diag);
+  // SPEC §4.A–F and §6 once VRO has run on the step's features.
+  StepResult run_step(double timestamp, const frontend::VroResult& vro,
+                      const camera::PinholeCamera& camera);
   // SPEC §4.B–E on the current state; returns the features that were inliers: the
   // diag.liis LIIs first, then the HIIs.
-  std::vector<std::size_t> filter_step(const io::Frame& frame, const frontend::VroResult& vro,
+  std::vector<std::size_t> filter_step(const camera::PinholeCamera& camera,
+                                       const frontend::VroResult& vro,
                                        filter::IndividualCompatibilityResult& icm,
                                        FilterDiagnostics& diag);
   // SPEC §5: the consistency test of the step's inliers; false = reset.
   bool test_consistency(const std::vector<std::size_t>& inlier_features, FilterDiagnostics& diag);
   // SPEC §5 reset: a new process from step k−1, then step k again; returns its inliers.
-  std::vector<std::size_t> reset_and_rerun(const io::Frame& frame, const frontend::VroResult& vro,
+  std::vector<std::size_t> reset_and_rerun(const camera::PinholeCamera& camera,
+                                           const frontend::VroResult& vro,
                                            const core::Pose& T_world_previous,
                                            filter::IndividualCompatibilityResult& icm,
                                            FilterDiagnostics& diag);
   // SPEC §8: a covariance that is not positive definite or a NaN forces a new process at
   // the dead-reckoned pose, its map from frame k; returns whether it did.
-  bool restart_if_unhealthy(const io::Frame& frame, const frontend::VroResult& vro,
+  bool restart_if_unhealthy(const camera::PinholeCamera& camera, const frontend::VroResult& vro,
                             const core::Pose& T_world_previous, FilterDiagnostics& diag);
   // SPEC §6: new features from the VRO inliers of frame k not already in the map.
-  void add_new_features(const io::Frame& frame, const frontend::VroResult& vro,
+  void add_new_features(const camera::PinholeCamera& camera, const frontend::VroResult& vro,
                         const filter::IndividualCompatibilityResult& icm, FilterDiagnostics& diag);
 
   frontend::VisualRangeOdometry vro_;

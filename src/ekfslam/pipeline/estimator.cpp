@@ -12,10 +12,10 @@ double StepResult::total_ms() const {
   return total;
 }
 
-StepResult step_from_vro(const io::Frame& frame, const frontend::VroResult& vro,
+StepResult step_from_vro(double timestamp, const frontend::VroResult& vro,
                          const frontend::FrameFeatures& current, bool record_features) {
   StepResult step;
-  step.timestamp = frame.timestamp;
+  step.timestamp = timestamp;
   step.vro_failed = vro.failed();
   step.vro_status = frontend::to_string(vro.status);
   step.keypoints = vro.keypoints;

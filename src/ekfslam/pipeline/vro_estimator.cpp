@@ -12,7 +12,8 @@ StepResult VroEstimator::process(const io::Frame& frame) {
   const frontend::VroResult vro = vro_.process(frame, rng_);
   // Dead reckoning; a failed step contributes zero motion (SPEC §8).
   T_world_cam_ = core::compose(T_world_cam_, vro.T_prev_cur);
-  StepResult step = step_from_vro(frame, vro, vro_.current_features(), records_features());
+  StepResult step =
+      step_from_vro(frame.timestamp, vro, vro_.current_features(), records_features());
   step.T_world_cam = T_world_cam_;
   return step;
 }
