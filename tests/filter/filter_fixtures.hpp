@@ -1,7 +1,7 @@
 #pragma once
 // Shared scenes for the filter tests: an SR4000-like camera, random poses, random
-// positive-definite covariances and random states whose features lie in view; the 6-dof
-// minimal pose error and NEES of the Monte-Carlo consistency tests.
+// positive-definite covariances and random states whose features lie in view; the pose NEES
+// of the Monte-Carlo consistency tests (eval/pose_nees.hpp).
 
 #include <Eigen/Cholesky>
 #include <cstddef>
@@ -9,6 +9,7 @@
 #include "ekfslam/camera/pinhole_camera.hpp"
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/core/random.hpp"
+#include "ekfslam/eval/pose_nees.hpp"
 #include "ekfslam/filter/ekf_state.hpp"
 
 namespace ekfslam::filter::test {
@@ -108,33 +109,13 @@ inline core::Pose perturb_pose(const core::Pose& T, const Vec3& delta_position,
                     core::quat_multiply(T.q, core::quat_from_rotation_vector(delta_angle))};
 }
 
-/// The pose error in minimal coordinates, e = [r − r̂; δθ] with q = q̂ ⊗ exp(δθ).
-inline Eigen::Matrix<double, 6, 1> minimal_pose_error(const core::Pose& estimate,
-                                                      const core::Pose& truth) {
-  Eigen::Matrix<double, 6, 1> e;
-  e << truth.t - estimate.t,
-      core::rotation_vector(core::quat_multiply(core::quat_conjugate(estimate.q), truth.q));
-  return e;
-}
-
-/// The covariance of minimal_pose_error() from P's pose block: T P_ss Tᵀ with
-/// T = diag(I, 2 [L(q̂*)]_{1:3}), the Jacobian of δθ ≈ 2 vec(q̂* ⊗ q) at q = q̂.
-inline Mat6 minimal_pose_covariance(const Quat& q_hat, const Mat7& P_ss) {
-  Mat4 L_conj;
-  core::quat_multiply(core::quat_conjugate(q_hat), core::quat_identity(), nullptr, &L_conj);
-  Eigen::Matrix<double, 6, 7> T = Eigen::Matrix<double, 6, 7>::Zero();
-  T.topLeftCorner<3, 3>().setIdentity();
-  T.bottomRightCorner<3, 4>() = 2.0 * L_conj.bottomRows<3>();
-  return T * P_ss * T.transpose();
-}
+// The 6-dof minimal pose error, its covariance and the pose NEES: eval/pose_nees.hpp.
+using eval::minimal_pose_covariance;
+using eval::minimal_pose_error;
 
 /// NEES of the estimated pose against the truth, in the 6 minimal coordinates.
 inline double pose_nees(const EkfState& state, const core::Pose& truth) {
-  const core::Pose estimate = state.T_world_cam();
-  const Eigen::Matrix<double, 6, 1> e = minimal_pose_error(estimate, truth);
-  const Mat6 Sigma =
-      minimal_pose_covariance(estimate.q, state.P.topLeftCorner<kPoseSize, kPoseSize>());
-  return e.dot(Sigma.llt().solve(e));
+  return eval::pose_nees(state.T_world_cam(), state.P.topLeftCorner<kPoseSize, kPoseSize>(), truth);
 }
 
 }  // namespace ekfslam::filter::test
