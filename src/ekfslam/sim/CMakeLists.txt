@@ -9,4 +9,5 @@ ekfslam_add_module(sim
     tof_camera.cpp
     scenarios.cpp
     simulation.cpp
-  DEPS ekfslam::io ekfslam::camera ekfslam::core embree opencv_core opencv_imgproc)
+    feature_simulation.cpp
+  DEPS ekfslam::io ekfslam::feature_types ekfslam::camera ekfslam::core embree opencv_core opencv_imgproc)
