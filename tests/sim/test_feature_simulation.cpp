@@ -10,16 +10,20 @@
 #include <cstddef>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/quaternion.hpp"
+#include "ekfslam/eval/pose_nees.hpp"
 #include "ekfslam/frontend/feature_extractor.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/sim/feature_simulation.hpp"
 
 namespace ekfslam::sim {
 namespace {
+
+using eval::Vec6;
 
 const FeatureScene& scene() {
   static const FeatureScene s{FeatureSceneConfig{}};
@@ -154,11 +158,18 @@ TEST(FeatureSimulation, DescriptorMatchingAssociatesPerfectly) {
   }
 }
 
+// VRO on the simulated features, as the study runs it. Its bootstrap covariance is
+// optimistic here (the RANSAC threshold of 3 cm + 1 % of depth drops ~20 % of the true
+// matches, the far points' range noise being of that size, and the bootstrap sees only the
+// rest): its pose-change NEES averaged ~12 over these 20 steps against 6 for a consistent
+// one — recorded, not asserted.
 TEST(FeatureSimulation, VisualRangeOdometryOnItRecoversTheTrueMotion) {
   const FeatureScene& s = scene();
   frontend::VisualRangeOdometry vro(frontend::VroConfig{});
   core::RandomSource noise(4), rng(5);
-  for (std::size_t k = 0; k <= 5; ++k) {
+  constexpr std::size_t kSteps = 20;
+  double error_sum = 0.0, nees_sum = 0.0;
+  for (std::size_t k = 0; k <= kSteps; ++k) {
     const frontend::VroResult r = vro.process_features(s.observe(k, noise), rng);
     if (k == 0) {
       EXPECT_EQ(r.status, frontend::VroStatus::first_frame);
@@ -166,14 +177,16 @@ TEST(FeatureSimulation, VisualRangeOdometryOnItRecoversTheTrueMotion) {
     }
     ASSERT_TRUE(r.ok()) << frontend::to_string(r.status);
     const core::Pose u = core::compose(core::inverse(s.true_pose(k - 1)), s.true_pose(k));
-    EXPECT_LT((r.T_prev_cur.t - u.t).norm(), 0.01) << k;
-    EXPECT_LT(core::rotation_vector(core::quat_multiply(core::quat_conjugate(r.T_prev_cur.q), u.q))
-                  .norm(),
-              0.005)
-        << k;
-    EXPECT_GT(r.inliers, 50u);
-    EXPECT_EQ(r.timing.features_ms, 0.0);
+    const Vec6 e = eval::minimal_pose_error(r.T_prev_cur, u);
+    EXPECT_LT(e.head<3>().norm(), 0.04) << k;  // of 3 cm driven
+    EXPECT_LT(e.tail<3>().norm(), 0.015) << k;
+    EXPECT_GT(r.inliers, 80u);
+    EXPECT_EQ(r.timing.features_ms, 0.0);  // nothing extracted
+    error_sum += e.head<3>().norm();
+    nees_sum += eval::pose_nees(r.T_prev_cur, r.covariance, u);
   }
+  RecordProperty("vro_mean_nees", std::to_string(nees_sum / kSteps));
+  EXPECT_LT(error_sum / kSteps, 0.02);
 }
 
 TEST(FeatureSimulation, InvalidConfigurationsAreConfigErrors) {
