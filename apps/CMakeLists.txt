@@ -7,7 +7,8 @@ add_executable(ekfslam
   ekfslam/simulate_command.cpp
   ekfslam/benchmark_command.cpp
   ekfslam/report_command.cpp
-  ekfslam/plot_command.cpp)
+  ekfslam/plot_command.cpp
+  ekfslam/consistency_command.cpp)
 target_link_libraries(ekfslam PRIVATE ekfslam::benchmark ekfslam::config ekfslam::pipeline ekfslam::eval
   ekfslam::report ekfslam::sim ekfslam::viz ekfslam::io CLI11::CLI11)
 ekfslam_set_warnings(ekfslam)

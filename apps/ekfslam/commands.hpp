@@ -20,5 +20,6 @@ Subcommand add_simulate_command(CLI::App& app);
 Subcommand add_benchmark_command(CLI::App& app);
 Subcommand add_report_command(CLI::App& app);
 Subcommand add_plot_command(CLI::App& app);
+Subcommand add_consistency_command(CLI::App& app);
 
 }  // namespace ekfslam::app

@@ -25,10 +25,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "ekfslam 0.1.0");
 
   const std::vector<ekfslam::app::Subcommand> commands = {
-      ekfslam::app::add_info_command(app),     ekfslam::app::add_run_command(app),
-      ekfslam::app::add_eval_command(app),     ekfslam::app::add_report_command(app),
-      ekfslam::app::add_plot_command(app),     ekfslam::app::add_config_command(app),
-      ekfslam::app::add_simulate_command(app), ekfslam::app::add_benchmark_command(app),
+      ekfslam::app::add_info_command(app),        ekfslam::app::add_run_command(app),
+      ekfslam::app::add_eval_command(app),        ekfslam::app::add_report_command(app),
+      ekfslam::app::add_plot_command(app),        ekfslam::app::add_config_command(app),
+      ekfslam::app::add_simulate_command(app),    ekfslam::app::add_benchmark_command(app),
+      ekfslam::app::add_consistency_command(app),
   };
 
   // CLI11 would only say "A subcommand is required" for a misspelt one: name it.

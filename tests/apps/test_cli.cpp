@@ -34,6 +34,8 @@ TEST(Cli, HelpListsTheSubcommands) {
   EXPECT_EQ(run("config --help").exit_code, 0);
   EXPECT_TRUE(contains(r.output, "benchmark")) << r.output;
   EXPECT_EQ(run("benchmark --help").exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "consistency")) << r.output;
+  EXPECT_EQ(run("consistency --help").exit_code, 0);
 }
 
 TEST(Cli, NoOrUnknownSubcommandIsAnError) {
@@ -186,6 +188,19 @@ TEST(Cli, BenchmarkWritesItsTablesAndPrintsTheWallTime) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
   EXPECT_TRUE(std::filesystem::exists(out / "runs" / "wall" / "vro-seed1" / "trajectory.txt"));
+}
+
+TEST(Cli, ConsistencyWritesItsFilesAndPrintsTheFigures) {
+  test::ScratchDir dir("cli_consistency");
+  const auto out = dir.path() / "out";
+  const Result r = run("consistency --runs 2 --steps 6 --jobs 2 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* text : {"ekf-fr-paper", "ekf-fr-exact", "inside", "resets", "wall time"}) {
+    EXPECT_TRUE(contains(r.output, text)) << text << "\n" << r.output;
+  }
+  for (const char* file : {"nees.csv", "summary.csv", "summary.json", "nees.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
 }
 
 TEST(Cli, BenchmarkMistakesAreNamed) {
