@@ -162,20 +162,27 @@ TEST_F(CliMistakes, EvalNamesAMissingOrMalformedTrajectory) {
                {"--gt", "nowhere"});
 }
 
-TEST_F(CliMistakes, ConsistencyOptionsAreChecked) {
-  const std::string out = " --out " + path("consistency").string();
+// Without the fixture: the study needs no dataset.
+TEST(CliMistakesConsistency, ConsistencyOptionsAreChecked) {
+  const ScratchDir dir("cli_mistakes_consistency");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir.path() / name) << text;
+    return dir.path() / name;
+  };
+  const std::string out = " --out " + (dir.path() / "consistency").string();
   expect_error(run_cli("consistency --runs 2"), {"--out", "required"});
   expect_error(run_cli("consistency --runs 0" + out), {"--runs", "not in range"});
   expect_error(run_cli("consistency --steps 0" + out), {"--steps", "not in range"});
   expect_error(run_cli("consistency --jobs 999" + out), {"--jobs", "999", "not in range"});
+  expect_error(run_cli("consistency --noise-scale 0" + out), {"--noise-scale", "not in range"});
   expect_error(run_cli("consistency --seed x" + out), {"--seed", "x"});
-  expect_error(run_cli("consistency --config " + path("missing.yaml").string() + out),
+  expect_error(run_cli("consistency --config " + (dir.path() / "missing.yaml").string() + out),
                {"--config", "missing.yaml"});
   const fs::path unknown = write("consistency_unknown.yaml", "ransac:\n  min_inlier: 8\n");
   const CliResult bad_config = run_cli("consistency --config " + unknown.string() + out);
   EXPECT_EQ(bad_config.exit_code, kUserError) << bad_config.output;
   expect_error(bad_config, {"consistency_unknown.yaml", "'ransac.min_inlier' is not a"});
-  EXPECT_FALSE(fs::exists(path("consistency") / "nees.csv"));
+  EXPECT_FALSE(fs::exists(dir.path() / "consistency" / "nees.csv"));
   // An output folder that cannot be made is named before the study runs.
   const fs::path file = write("consistency_file", "x");
   const CliResult over_file = run_cli("consistency --runs 50 --out " + file.string());

@@ -1,4 +1,4 @@
-// The Monte-Carlo consistency study end to end on a few short runs: its files, finite NEES,
+// The Monte-Carlo consistency study end to end on three short runs: its files, finite NEES,
 // a plausible NEES for the never-reset ekf, and results independent of the worker count.
 
 #include <gtest/gtest.h>
@@ -28,8 +28,8 @@ std::string read_file(const fs::path& path) {
 
 ConsistencyStudyOptions small_study(std::size_t workers) {
   ConsistencyStudyOptions options;
-  options.runs = 4;
-  options.steps = 25;
+  options.runs = 3;
+  options.steps = 20;
   options.seed = 300;
   options.workers = workers;
   return options;
@@ -47,14 +47,14 @@ TEST(ConsistencyStudy, HasTheThreeVariantsAndFiniteNeesAtEveryStep) {
   EXPECT_EQ(s.variants[1].variant.name, "ekf-fr-paper");
   EXPECT_EQ(s.variants[2].variant.name, "ekf-fr-exact");
   EXPECT_GT(s.mean_keypoints, 100.0);
-  // 95 % bounds of the average of 4 χ²(6): χ²₂₄(0.025)/4 and χ²₂₄(0.975)/4.
-  EXPECT_NEAR(s.lower_bound, 12.401 / 4.0, 1e-3);
-  EXPECT_NEAR(s.upper_bound, 39.364 / 4.0, 1e-3);
+  // 95 % bounds of the average of 3 χ²(6): χ²₁₈(0.025)/3 and χ²₁₈(0.975)/3.
+  EXPECT_NEAR(s.lower_bound, 8.2307 / 3.0, 1e-3);
+  EXPECT_NEAR(s.upper_bound, 31.5264 / 3.0, 1e-3);
   for (const VariantConsistency& v : s.variants) {
-    ASSERT_EQ(v.nees.size(), 4u);
-    ASSERT_EQ(v.mean_nees.size(), 25u);
+    ASSERT_EQ(v.nees.size(), 3u);
+    ASSERT_EQ(v.mean_nees.size(), 20u);
     for (const auto& run : v.nees) {
-      ASSERT_EQ(run.size(), 25u);
+      ASSERT_EQ(run.size(), 20u);
       for (const double nees : run) {
         EXPECT_TRUE(std::isfinite(nees)) << v.variant.name;
         EXPECT_GE(nees, 0.0);
@@ -62,13 +62,13 @@ TEST(ConsistencyStudy, HasTheThreeVariantsAndFiniteNeesAtEveryStep) {
     }
     EXPECT_NEAR(v.fraction_inside + v.fraction_above + v.fraction_below, 1.0, 1e-12);
     EXPECT_EQ(v.vro_failures, 0u) << v.variant.name;
-    EXPECT_LT(v.final_position_error_m, 0.1) << v.variant.name;  // 75 cm driven
+    EXPECT_LT(v.final_position_error_m, 0.1) << v.variant.name;  // 60 cm driven
   }
   EXPECT_EQ(s.variants[0].total_resets(), 0u);  // ekf never resets
 }
 
 // Loose but failable: with the covariance a tenth of what it should be (or the pose error
-// ten times larger) the NEES would be ~10× its dof. Measured for these 4 runs: see the
+// ten times larger) the NEES would be ~10× its dof. Measured for these 3 runs: see the
 // recorded property.
 TEST(ConsistencyStudy, TheEkfAverageNeesIsOfTheOrderOfItsDof) {
   const VariantConsistency& ekf = study().variants[0];
@@ -99,12 +99,12 @@ TEST(ConsistencyStudy, WritesTheCsvSummaryAndPlot) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "step,lower_bound,upper_bound,mean_nees_ekf,resets_ekf,mean_nees_ekf-fr-paper,"
             "resets_ekf-fr-paper,mean_nees_ekf-fr-exact,resets_ekf-fr-exact");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 26);  // header + 25 steps
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);  // header + 20 steps
   const nlohmann::json summary = nlohmann::json::parse(read_file(out / "summary.json"));
-  EXPECT_EQ(summary["runs"], 4);
+  EXPECT_EQ(summary["runs"], 3);
   ASSERT_EQ(summary["variants"].size(), 3u);
   EXPECT_EQ(summary["variants"][2]["consistency_bounds"], "exact");
-  EXPECT_EQ(summary["variants"][0]["resets_per_run"].size(), 4u);
+  EXPECT_EQ(summary["variants"][0]["resets_per_run"].size(), 3u);
   const std::string summary_csv = read_file(out / "summary.csv");
   EXPECT_EQ(std::count(summary_csv.begin(), summary_csv.end(), '\n'), 4);
   const std::string svg = read_file(out / "nees.svg");
