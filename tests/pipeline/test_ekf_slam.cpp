@@ -163,5 +163,33 @@ TEST_F(EkfOnWall, ABlankFrameIsAVroFailureAndEkfFrStartsAnewAfterIt) {
   EXPECT_LT(final_error(s), 0.05);
 }
 
+TEST_F(EkfOnWall, ARepeatedFrameHoldsThePoseAndResetsNothing) {
+  // Frame 8 repeats frame 7 byte for byte (as 7-Scenes' duplicated frames do): no new
+  // measurement, so neither method predicts, updates or resets there, and frame 9 is
+  // matched across it.
+  const auto repeated_dir = dir_->path() / "wall_repeated";
+  std::filesystem::copy(dir_->path() / "wall", repeated_dir,
+                        std::filesystem::copy_options::recursive);
+  for (const char* folder : {"intensity", "range", "confidence"}) {
+    const auto from = repeated_dir / folder / "000007.png";
+    ASSERT_TRUE(std::filesystem::exists(from)) << from;
+    std::filesystem::copy_file(from, repeated_dir / folder / "000008.png",
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+  for (const std::string method : {"ekf", "ekf-fr"}) {
+    const Steps s = run(method, {}, 0, "wall_repeated");
+    ASSERT_EQ(s.steps.size(), 20u) << method;
+    EXPECT_TRUE(s.steps[8].vro_failed) << method;
+    EXPECT_EQ(s.steps[8].vro_status, "frozen_frame") << method;
+    EXPECT_EQ(s.steps[8].T_world_cam.t, s.steps[7].T_world_cam.t) << method;
+    for (const StepResult& step : s.steps) {
+      ASSERT_TRUE(step.filter.has_value()) << method;
+      EXPECT_FALSE(step.filter->reset && step.filter->reset_reason == "vro_failure")
+          << method << " step at " << step.timestamp;
+    }
+    EXPECT_LT(final_error(s), 0.05) << method;
+  }
+}
+
 }  // namespace
 }  // namespace ekfslam::pipeline

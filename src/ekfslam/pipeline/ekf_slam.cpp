@@ -94,6 +94,11 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
                                            config_.initial_sigma_rotation),
                   features, all_indices(features.keypoints.size()), camera, diag);
     started_ = true;
+  } else if (vro.status == frontend::VroStatus::frozen_frame) {
+    // The frame repeats the reference exactly: no new measurement (a stalled sensor, or
+    // the byte-identical frames of 7-Scenes). The estimate holds and nothing is reset; the
+    // next frame is matched against the reference, across this one. (The step is still
+    // flagged: vro_failed, vro_status frozen_frame.)
   } else {
     const core::Pose T_world_previous = state_.T_world_cam();  // x̂_{k−1|k−1}: resets start here
     if (vro.failed()) {
