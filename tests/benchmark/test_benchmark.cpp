@@ -19,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
@@ -220,7 +213,7 @@ TEST_F(RealSuite, RowsAreTheMeanAndStdOfTheirRuns) {
 TEST_F(RealSuite, WritesTheMarkdownCsvAndJsonTables) {
   const SuiteReport& r = *report_;
   ASSERT_EQ(r.files.size(), 3u);
-  const std::string md = read_file(out_->path() / "bench" / "table.md");
+  const std::string md = test::read_text_file(out_->path() / "bench" / "table.md");
   EXPECT_TRUE(contains(md, "suite `real`")) << md;
   EXPECT_TRUE(contains(md, "| loop | tof-folder | 9 | yes | 0.12 | 0.00 | yes |")) << md;
   EXPECT_TRUE(contains(md, "| more/no_truth | tof-folder | 4 | no | – | – | no |")) << md;
@@ -230,7 +223,7 @@ TEST_F(RealSuite, WritesTheMarkdownCsvAndJsonTables) {
   EXPECT_TRUE(contains(md, "wall time")) << md;
   EXPECT_FALSE(contains(md, "Failed runs")) << md;
 
-  const std::string csv = read_file(out_->path() / "bench" / "table.csv");
+  const std::string csv = test::read_text_file(out_->path() / "bench" / "table.csv");
   std::istringstream lines(csv);
   std::string header, line;
   std::getline(lines, header);
@@ -245,7 +238,8 @@ TEST_F(RealSuite, WritesTheMarkdownCsvAndJsonTables) {
   ASSERT_EQ(rows.size(), 6u);
   EXPECT_EQ(rows[2].rfind("more/no_truth,vro,true,2,0,4,,,", 0), 0u) << rows[2];
 
-  const auto json = nlohmann::json::parse(read_file(out_->path() / "bench" / "results.json"));
+  const auto json =
+      nlohmann::json::parse(test::read_text_file(out_->path() / "bench" / "results.json"));
   EXPECT_EQ(json["suite"], "real");
   EXPECT_EQ(json["runs"], 2);
   EXPECT_EQ(json["sequences"].size(), 3u);
@@ -279,7 +273,7 @@ TEST_F(BenchmarkData, AFailingRunIsReportedNotThrown) {
   ASSERT_EQ(r.rows.size(), 1u);
   EXPECT_EQ(r.rows[0].failed_runs, 1u);
   ASSERT_EQ(r.rows[0].errors.size(), 1u);
-  const std::string md = read_file(dir.path() / "out" / "table.md");
+  const std::string md = test::read_text_file(dir.path() / "out" / "table.md");
   EXPECT_TRUE(contains(md, "| shifted | cv-icp | 0 of 1 |")) << md;
   EXPECT_TRUE(contains(md, "## Failed runs")) << md;
 }

@@ -5,9 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "ekfslam/benchmark/consistency_study.hpp"
@@ -18,13 +16,6 @@ namespace ekfslam::benchmark {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 ConsistencyStudyOptions small_study(std::size_t workers) {
   ConsistencyStudyOptions options;
@@ -95,19 +86,19 @@ TEST(ConsistencyStudy, WritesTheCsvSummaryAndPlot) {
   for (const auto& f : files) {
     EXPECT_TRUE(fs::is_regular_file(f)) << f;
   }
-  const std::string csv = read_file(out / "nees.csv");
+  const std::string csv = test::read_text_file(out / "nees.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "step,lower_bound,upper_bound,mean_nees_ekf,resets_ekf,mean_nees_ekf-fr-paper,"
             "resets_ekf-fr-paper,mean_nees_ekf-fr-exact,resets_ekf-fr-exact");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);  // header + 20 steps
-  const nlohmann::json summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(test::read_text_file(out / "summary.json"));
   EXPECT_EQ(summary["runs"], 3);
   ASSERT_EQ(summary["variants"].size(), 3u);
   EXPECT_EQ(summary["variants"][2]["consistency_bounds"], "exact");
   EXPECT_EQ(summary["variants"][0]["resets_per_run"].size(), 3u);
-  const std::string summary_csv = read_file(out / "summary.csv");
+  const std::string summary_csv = test::read_text_file(out / "summary.csv");
   EXPECT_EQ(std::count(summary_csv.begin(), summary_csv.end(), '\n'), 4);
-  const std::string svg = read_file(out / "nees.svg");
+  const std::string svg = test::read_text_file(out / "nees.svg");
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("ekf-fr-exact"), std::string::npos);
   EXPECT_NE(svg.find("95 % bounds"), std::string::npos);

@@ -2,11 +2,10 @@
 // Looking into the text the report tests produce (SVG, HTML, the browser's DOM).
 
 #include <cstddef>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
+
+#include "support/test_data.hpp"
 
 namespace ekfslam::test {
 
@@ -41,12 +40,6 @@ inline std::vector<std::string> element_contents(const std::string& text,
     contents.push_back(text.substr(body + 1, end - body - 1));
   }
   return contents;
-}
-
-/// The whole file ("" when it cannot be read).
-inline std::string read_text_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace ekfslam::test

@@ -3,10 +3,17 @@
 #include <stdlib.h>  // mkdtemp
 
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <system_error>
 
 namespace ekfslam::test {
+
+std::string read_text_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::optional<std::filesystem::path> shared_data_dir() {
   const char* env = std::getenv("EKFSLAM_DATA_DIR");

@@ -14,6 +14,9 @@ std::optional<std::filesystem::path> shared_data_dir();
 /// `shared_data_dir()/relative` when it exists, else std::nullopt.
 std::optional<std::filesystem::path> shared_data(const std::string& relative);
 
+/// The whole file ("" when it cannot be read).
+std::string read_text_file(const std::filesystem::path& file);
+
 /// A fresh empty folder under the system temp dir (mkdtemp), removed with everything in it
 /// when the owner goes out of scope.
 class ScratchDir {

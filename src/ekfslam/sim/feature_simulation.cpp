@@ -109,26 +109,37 @@ double FeatureScene::timestamp(std::size_t k) const {
   return static_cast<double>(k) * config_.frame_period_s;
 }
 
+std::optional<FeatureScene::LandmarkView> FeatureScene::view(std::size_t j,
+                                                             const core::Pose& T_cam_world) const {
+  const Vec3 p_cam = T_cam_world.transform(p_world_landmarks_[j]);
+  const double range = p_cam.norm();
+  if (p_cam.z() <= 0.0 || range < config_.min_range_m || range > config_.max_range_m) {
+    return std::nullopt;
+  }
+  const std::optional<Vec2> pixel = camera_.project(p_cam);
+  if (!pixel) {
+    return std::nullopt;
+  }
+  return LandmarkView{range, *pixel};
+}
+
 frontend::FrameFeatures FeatureScene::observe(std::size_t k, core::RandomSource& rng) const {
   const core::Pose T_cam_world = core::inverse(true_pose(k));
   frontend::FrameFeatures features;
   features.descriptors = frontend::Descriptors(descriptors_.kind(), descriptors_.dimension());
   const double sigma_px = config_.noise.pixel_sigma_px;
   for (std::size_t j = 0; j < p_world_landmarks_.size(); ++j) {
-    const Vec3 p_cam = T_cam_world.transform(p_world_landmarks_[j]);
-    const double range = p_cam.norm();
-    if (p_cam.z() <= 0.0 || range < config_.min_range_m || range > config_.max_range_m) {
+    const std::optional<LandmarkView> seen = view(j, T_cam_world);
+    if (!seen) {
       continue;
     }
-    const std::optional<Vec2> pixel = camera_.project(p_cam);
-    if (!pixel) {
-      continue;
-    }
-    const Vec2 noisy_pixel = *pixel + Vec2(rng.normal(0.0, sigma_px), rng.normal(0.0, sigma_px));
+    const Vec2 noisy_pixel =
+        seen->pixel + Vec2(rng.normal(0.0, sigma_px), rng.normal(0.0, sigma_px));
     if (!camera_.in_image(noisy_pixel)) {
       continue;
     }
-    const double noisy_range = range + rng.normal(0.0, camera::range_sigma_m(range, config_.noise));
+    const double noisy_range =
+        seen->range + rng.normal(0.0, camera::range_sigma_m(seen->range, config_.noise));
     const std::optional<camera::CameraPoint> point = camera::camera_point_from_pixel(
         camera_, noisy_pixel, noisy_range, camera::RangeType::radial, config_.noise);
     if (!point) {
@@ -150,13 +161,8 @@ std::vector<std::size_t> FeatureScene::visible_landmarks(std::size_t k) const {
   const core::Pose T_cam_world = core::inverse(true_pose(k));
   std::vector<std::size_t> visible;
   for (std::size_t j = 0; j < p_world_landmarks_.size(); ++j) {
-    const Vec3 p_cam = T_cam_world.transform(p_world_landmarks_[j]);
-    const double range = p_cam.norm();
-    if (p_cam.z() <= 0.0 || range < config_.min_range_m || range > config_.max_range_m) {
-      continue;
-    }
-    const std::optional<Vec2> pixel = camera_.project(p_cam);
-    if (pixel && camera_.in_image(*pixel)) {
+    const std::optional<LandmarkView> seen = view(j, T_cam_world);
+    if (seen && camera_.in_image(seen->pixel)) {
       visible.push_back(j);
     }
   }

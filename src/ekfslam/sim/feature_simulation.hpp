@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "ekfslam/camera/pinhole_camera.hpp"
@@ -75,6 +76,14 @@ class FeatureScene {
   std::vector<std::size_t> visible_landmarks(std::size_t k) const;
 
  private:
+  /// Landmark j seen from T_cam_world: its range and exact projection, when it is in front
+  /// of the camera within [min_range_m, max_range_m] and projects.
+  struct LandmarkView {
+    double range = 0.0;
+    Vec2 pixel;
+  };
+  std::optional<LandmarkView> view(std::size_t j, const core::Pose& T_cam_world) const;
+
   FeatureSceneConfig config_;
   camera::PinholeCamera camera_;
   std::vector<Vec3> p_world_landmarks_;
