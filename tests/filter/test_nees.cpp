@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "ekfslam/core/chi_square.hpp"
+#include "ekfslam/eval/pose_nees.hpp"
 #include "ekfslam/filter/covariance_health.hpp"
 #include "ekfslam/filter/ekf_update.hpp"
 #include "ekfslam/filter/motion_model.hpp"
@@ -105,9 +105,7 @@ AverageNees monte_carlo_pose_nees(double told_sigma_scale, std::uint64_t seed) {
 
 /// Two-sided 95 % bounds of the average of kRuns χ²(6) draws.
 std::pair<double, double> anees_bounds() {
-  const double dof = 6.0 * kRuns;
-  return {core::chi_square_quantile(0.025, dof) / kRuns,
-          core::chi_square_quantile(0.975, dof) / kRuns};
+  return eval::average_chi_square_bounds(6.0, kRuns);
 }
 
 TEST(Consistency, AveragePoseNeesOfAStaticCameraIsInsideItsChiSquareBounds) {

@@ -34,6 +34,7 @@
 
 #include "ekfslam/camera/point_noise.hpp"
 #include "ekfslam/core/chi_square.hpp"
+#include "ekfslam/eval/pose_nees.hpp"
 #include "ekfslam/filter/covariance_health.hpp"
 #include "ekfslam/filter/ekf_update.hpp"
 #include "ekfslam/filter/observation_model.hpp"
@@ -263,12 +264,6 @@ const MovingResult& consistent_result() {
   return r;
 }
 
-/// Two-sided 95 % bounds of the average of `count` χ²(dof) draws.
-std::pair<double, double> average_chi_square_bounds(double dof, double count) {
-  return {core::chi_square_quantile(0.025, dof * count) / count,
-          core::chi_square_quantile(0.975, dof * count) / count};
-}
-
 std::string join(std::span<const double> values) {
   std::ostringstream out;
   for (const double v : values) {
@@ -312,7 +307,7 @@ TEST(MovingCameraConsistency, SceneKeepsMostPointsInViewForTwentySteps) {
 // is blamed. The prior (after predict) NEES is recorded, not asserted: its step-to-step
 // scatter is larger (24 of 40 sets have a step outside).
 TEST(MovingCameraConsistency, AveragePoseNeesStaysInsideItsChiSquareBoundsForTwentySteps) {
-  const auto [lower, upper] = average_chi_square_bounds(6.0, kRuns);
+  const auto [lower, upper] = eval::average_chi_square_bounds(6.0, kRuns);
   const MovingResult& r = consistent_result();
   RecordProperty("anees_predicted", join(r.anees_predicted));
   RecordProperty("anees_updated", join(r.anees_updated));
@@ -334,7 +329,7 @@ TEST(MovingCameraConsistency, AveragePoseNeesStaysInsideItsChiSquareBoundsForTwe
 TEST(MovingCameraConsistency, AverageNisOfTheObservationsMatchesChiSquareTwo) {
   const MovingResult& r = consistent_result();
   const double n = static_cast<double>(r.nis_samples);
-  const auto [lower, upper] = average_chi_square_bounds(2.0, n);
+  const auto [lower, upper] = eval::average_chi_square_bounds(2.0, n);
 
   double run_mean = 0.0;
   for (const double m : r.run_mean_nis) {
@@ -362,7 +357,7 @@ TEST(MovingCameraConsistency, AverageNisOfTheObservationsMatchesChiSquareTwo) {
 // steps dipped to 6.7, so the steps are not asserted one by one), and so does its stacked
 // NIS (2.15–2.19 against an upper bound of ~2.02).
 TEST(MovingCameraConsistency, AFilterToldAQuarterOfQFailsTheNeesTest) {
-  const double upper = average_chi_square_bounds(6.0, kRuns).second;
+  const double upper = eval::average_chi_square_bounds(6.0, kRuns).second;
   const MovingResult r = simulate(0.25, kOverconfidentSeed);
   RecordProperty("anees_updated", join(r.anees_updated));
   double mean = 0.0;
@@ -373,7 +368,7 @@ TEST(MovingCameraConsistency, AFilterToldAQuarterOfQFailsTheNeesTest) {
   RecordProperty("mean_stacked_nis", std::to_string(r.mean_stacked_nis()));
   EXPECT_GT(mean, upper);
   EXPECT_GT(r.mean_stacked_nis(),
-            average_chi_square_bounds(2.0, static_cast<double>(r.nis_samples)).second);
+            eval::average_chi_square_bounds(2.0, static_cast<double>(r.nis_samples)).second);
 }
 
 }  // namespace
