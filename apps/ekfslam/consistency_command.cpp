@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "ekfslam/benchmark/consistency_study.hpp"
 #include "ekfslam/config/config.hpp"
+#include "ekfslam/io/output_folder.hpp"
 
 namespace ekfslam::app {
 namespace {
@@ -27,7 +28,7 @@ struct ConsistencyOptions {
 };
 
 int run_consistency(const ConsistencyOptions& opt) {
-  benchmark::create_output_folder(opt.out);  // before the study, which takes a while
+  io::create_output_folder(opt.out);  // before the study, which takes a while
   benchmark::ConsistencyStudyOptions options;
   options.runs = opt.runs;
   options.steps = opt.steps;

@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/io/output_folder.hpp"
 #include "ekfslam/io/trajectory.hpp"
 #include "ekfslam/viz/colors.hpp"
 #include "ekfslam/viz/map_image.hpp"
@@ -72,11 +73,7 @@ int run_plot(const PlotOptions& opt) {
          viz::kGroundTruthColor});
   }
   const std::filesystem::path out(opt.out);
-  std::error_code error;
-  std::filesystem::create_directories(out, error);
-  if (error || !std::filesystem::is_directory(out)) {
-    throw InputError("cannot create the output folder " + out.string());
-  }
+  io::create_output_folder(out);
   for (const auto& [name, view] : {std::pair{"top_down.png", viz::PlotView::top_down},
                                    std::pair{"side.png", viz::PlotView::side}}) {
     const std::filesystem::path file = out / name;

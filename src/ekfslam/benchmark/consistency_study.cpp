@@ -9,7 +9,6 @@
 #include <mutex>
 #include <numeric>
 #include <sstream>
-#include <system_error>
 #include <tuple>
 #include <utility>
 
@@ -19,6 +18,7 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/eval/pose_nees.hpp"
+#include "ekfslam/io/output_folder.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 #include "ekfslam/report/svg_plot.hpp"
 
@@ -367,18 +367,9 @@ ConsistencyStudy run_consistency_study(const ConsistencyStudyOptions& options,
   return study;
 }
 
-void create_output_folder(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw InputError("cannot create the output folder '" + dir.string() + "'" +
-                     (ec ? ": " + ec.message() : "") + " (give --out a folder you can write)");
-  }
-}
-
 std::vector<fs::path> write_consistency_study(const ConsistencyStudy& study,
                                               const fs::path& out_dir) {
-  create_output_folder(out_dir);
+  io::create_output_folder(out_dir);
   const std::vector<std::pair<fs::path, std::string>> files = {
       {out_dir / "nees.csv", nees_csv(study)},
       {out_dir / "summary.csv", summary_csv(study)},

@@ -91,10 +91,6 @@ using ConsistencyProgress = std::function<void(std::size_t finished, std::size_t
 ConsistencyStudy run_consistency_study(const ConsistencyStudyOptions& options,
                                        const ConsistencyProgress& progress = {});
 
-/// Creates out_dir (and its parents) unless it exists; throws InputError naming it when it
-/// cannot (call it before a long study).
-void create_output_folder(const std::filesystem::path& out_dir);
-
 /// Writes out_dir/nees.csv (per step: the bounds and every variant's mean NEES and resets),
 /// summary.csv and summary.json (per variant) and nees.svg (mean NEES per step, log scale,
 /// with the bounds); returns the files. Throws InputError when out_dir cannot be created or

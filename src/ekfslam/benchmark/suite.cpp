@@ -1,26 +1,16 @@
 #include "ekfslam/benchmark/suite.hpp"
 
-#include <system_error>
-
 #include "ekfslam/benchmark/paper_table1.hpp"
 #include "ekfslam/benchmark/tables.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/io/output_folder.hpp"
 
 namespace ekfslam::benchmark {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-void create_out_dir(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw InputError("cannot create the output folder '" + dir.string() + "'" +
-                     (ec ? ": " + ec.message() : "") + " (give --out a folder you can write)");
-  }
-}
 
 // Runs the planned jobs into out_dir/runs and fills the rest of the report.
 void run_and_summarize(SuiteReport& report, const JobCallback& on_finished) {
@@ -44,7 +34,7 @@ SuiteReport run_real_suite(SuiteReport report, const JobCallback& on_finished) {
   }
   report.sequences = find_sequences(o.data_dir, o.search);
   report.jobs = plan_jobs(report.sequences.size(), o.methods, o.runs);
-  create_out_dir(o.out_dir);
+  io::create_output_folder(o.out_dir);
   run_and_summarize(report, on_finished);
   report.files = write_tables(report);
   return report;
@@ -54,7 +44,7 @@ SuiteReport run_real_suite(SuiteReport report, const JobCallback& on_finished) {
 // and ekf-fr by default.
 SuiteReport run_paper_table1_suite(SuiteReport report, const JobCallback& on_finished) {
   const SuiteOptions& o = report.options;
-  create_out_dir(o.out_dir);
+  io::create_output_folder(o.out_dir);
   report.sequences = simulate_paper_sequences(o.out_dir / "data", o.simulation, o.parallel_jobs);
   report.jobs = plan_jobs(report.sequences.size(), o.methods, o.runs);
   run_and_summarize(report, on_finished);

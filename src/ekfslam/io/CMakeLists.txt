@@ -1,6 +1,7 @@
 ekfslam_add_module(io
   SOURCES
     text_fields.cpp
+    output_folder.cpp
     trajectory.cpp
     camera_yaml.cpp
     image_loading.cpp

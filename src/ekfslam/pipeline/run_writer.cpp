@@ -1,8 +1,7 @@
 #include "ekfslam/pipeline/run_writer.hpp"
 
-#include <system_error>
-
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/io/output_folder.hpp"
 
 namespace ekfslam::pipeline {
 namespace {
@@ -101,12 +100,7 @@ nlohmann::json summary_to_json(const RunSummary& s, const nlohmann::json& extra)
 }
 
 RunWriter::RunWriter(const std::filesystem::path& out_dir) : dir_(out_dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir_, ec);
-  if (ec || !std::filesystem::is_directory(dir_)) {
-    throw InputError("cannot create the output folder '" + dir_.string() + "': " +
-                     (ec ? ec.message() : "not a folder") + " (give --out a folder you can write)");
-  }
+  io::create_output_folder(dir_);
   log_.open(dir_ / "log.jsonl");
   if (!log_) {
     throw InputError("cannot write '" + (dir_ / "log.jsonl").string() +

@@ -11,6 +11,7 @@
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/io/output_folder.hpp"
 
 namespace ekfslam::viz {
 namespace {
@@ -46,11 +47,8 @@ OverlayRecorder::OverlayRecorder(RecorderOutputs outputs, const OverlayConfig& c
     codecs_for(outputs_.video, outputs_.mp4_codec);  // checked before the run starts
   }
   if (!outputs_.png_dir.empty()) {
-    std::error_code error;
-    std::filesystem::create_directories(outputs_.png_dir, error);
-    if (error || !std::filesystem::is_directory(outputs_.png_dir)) {
-      throw InputError("cannot create the PNG folder " + outputs_.png_dir.string());
-    }
+    io::create_output_folder(outputs_.png_dir, "the PNG folder",
+                             "give --frames-png a folder you can write");
   }
 }
 
