@@ -17,6 +17,7 @@
 #include "ekfslam/benchmark/parallel_for.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/eval/error_stats.hpp"
 #include "ekfslam/eval/pose_nees.hpp"
 #include "ekfslam/io/output_folder.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
@@ -104,15 +105,6 @@ RunResult run_once(const ConsistencyStudyOptions& options, const sim::FeatureSce
   return result;
 }
 
-double median(std::vector<double> values) {
-  if (values.empty()) {
-    return 0.0;
-  }
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
-
 VariantConsistency aggregate(const ConsistencyVariant& variant, std::size_t index,
                              const std::vector<RunResult>& runs, double lower, double upper) {
   VariantConsistency out;
@@ -161,7 +153,7 @@ VariantConsistency aggregate(const ConsistencyVariant& variant, std::size_t inde
   out.fraction_inside = static_cast<double>(inside) / n;
   out.fraction_above = static_cast<double>(above) / n;
   out.fraction_below = static_cast<double>(below) / n;
-  out.median_nees = median(std::move(all));
+  out.median_nees = eval::summarize(all).median;
   if (out.tested_steps > 0) {
     out.mean_pass_ratio = pass_ratio_sum / static_cast<double>(out.tested_steps);
   }
