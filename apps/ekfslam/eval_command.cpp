@@ -1,7 +1,7 @@
-// `ekfslam eval --gt GT --est EST.txt [--json] [--max-dt S]`: ATE, RPE and EPEN of an
-// estimated trajectory against ground truth (SPEC §9, docs/metrics.md); GT is a TUM file or
-// a dataset folder with ground truth. Without --gt, the loop-closure EPEN of the estimate
-// alone (the paper's definition).
+// `ekfslam eval --gt GT --est EST.txt [--cov COV.txt] [--json] [--max-dt S]`: ATE, RPE and
+// EPEN of an estimated trajectory against ground truth (SPEC §9, docs/metrics.md), and with
+// --cov the NEES of its poses; GT is a TUM file or a dataset folder with ground truth.
+// Without --gt, the loop-closure EPEN of the estimate alone (the paper's definition).
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +10,13 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
+#include "ekfslam/eval/trajectory_nees.hpp"
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/io/trajectory.hpp"
 
@@ -24,6 +26,7 @@ namespace {
 struct EvalCommandOptions {
   std::string gt_file;
   std::string est_file;
+  std::string cov_file;
   bool json = false;
   double max_dt_s = 0.02;
 };
@@ -81,6 +84,23 @@ void print_metrics(const eval::TrajectoryMetrics& m) {
   print_loop(m.loop_closure_error_m, m.est_path_length_m, m.loop_epen_pct);
 }
 
+void print_nees_line(const char* label, const eval::NeesStats& s) {
+  if (!std::isfinite(s.mean)) {
+    std::printf("%-17s n/a\n", label);
+    return;
+  }
+  std::printf("%-17s mean %.3f, median %.3f, %.1f %% inside [%.3f, %.3f] (chi2 %g dof, 95 %%)\n",
+              label, s.mean, s.median, 100.0 * s.inside_fraction, s.lower, s.upper, s.dof);
+}
+
+void print_nees(const eval::TrajectoryNees& n) {
+  std::printf("%-17s %zu poses with a covariance (%zu not positive definite, skipped)\n",
+              "NEES poses:", n.poses, n.skipped);
+  print_nees_line("NEES pose:", n.pose);
+  print_nees_line("NEES position:", n.position);
+  print_nees_line("NEES rotation:", n.rotation);
+}
+
 /// The ground truth of --gt: a TUM trajectory file, or the ground truth of a dataset folder.
 io::Trajectory read_ground_truth(const std::string& gt) {
   std::error_code ec;
@@ -99,6 +119,9 @@ io::Trajectory read_ground_truth(const std::string& gt) {
 int run_eval(const EvalCommandOptions& opt) {
   const io::Trajectory est = io::read_tum_trajectory(opt.est_file);
   if (opt.gt_file.empty()) {
+    if (!opt.cov_file.empty()) {
+      throw InputError("--cov needs --gt: the NEES compares the estimate with the ground truth");
+    }
     const eval::LoopMetrics m = eval::evaluate_loop(est);
     if (opt.json) {
       nlohmann::json j = eval::to_json(m);
@@ -115,8 +138,16 @@ int run_eval(const EvalCommandOptions& opt) {
   eval::EvalOptions options;
   options.max_dt_s = opt.max_dt_s;
   const eval::TrajectoryMetrics m = eval::evaluate_trajectory(gt, est, options);
+  std::optional<eval::TrajectoryNees> nees;
+  if (!opt.cov_file.empty()) {
+    nees = eval::evaluate_nees(gt, est, io::read_pose_covariances(opt.cov_file), opt.max_dt_s);
+  }
   if (opt.json) {
     nlohmann::json j = eval::to_json(m);
+    if (nees) {
+      j["nees"] = eval::to_json(*nees);
+      j["cov_file"] = opt.cov_file;
+    }
     j["gt_file"] = opt.gt_file;
     j["est_file"] = opt.est_file;
     std::cout << j.dump(2) << "\n";
@@ -124,6 +155,9 @@ int run_eval(const EvalCommandOptions& opt) {
     print_trajectory("ground truth:", opt.gt_file, gt);
     print_trajectory("estimate:", opt.est_file, est);
     print_metrics(m);
+    if (nees) {
+      print_nees(*nees);
+    }
   }
   return 0;
 }
@@ -141,6 +175,10 @@ Subcommand add_eval_command(CLI::App& app) {
       ->check(CLI::ExistingPath);
   cmd->add_option("--est", opt->est_file, "Estimated trajectory (TUM format)")
       ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--cov", opt->cov_file,
+                  "Covariances of the estimated poses (the pose_covariance.txt of `ekfslam run`): "
+                  "adds their NEES against --gt")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of text");
   cmd->add_option("--max-dt", opt->max_dt_s,

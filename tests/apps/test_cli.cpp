@@ -136,6 +136,22 @@ TEST(Cli, RunThenEvalOnASimulatedSequence) {
                           "epen_pct", "path_length_m", "pairs"}) {
     EXPECT_TRUE(contains(eval.output, key)) << key << "\n" << eval.output;
   }
+  // The run's pose covariances give the NEES of its poses.
+  const std::string with_cov = "eval --gt " + (data / "groundtruth.txt").string() + " --est " +
+                               (out / "trajectory.txt").string() + " --cov " +
+                               (out / "pose_covariance.txt").string();
+  const Result nees = run(with_cov);
+  ASSERT_EQ(nees.exit_code, 0) << nees.output;
+  EXPECT_TRUE(contains(nees.output, "NEES pose:")) << nees.output;
+  EXPECT_TRUE(contains(nees.output, "5 poses with a covariance (1 not positive definite"))
+      << nees.output;
+  const Result nees_json = run(with_cov + " --json");
+  ASSERT_EQ(nees_json.exit_code, 0) << nees_json.output;
+  EXPECT_TRUE(contains(nees_json.output, "\"inside_fraction\"")) << nees_json.output;
+  const Result no_gt = run("eval --est " + (out / "trajectory.txt").string() + " --cov " +
+                           (out / "pose_covariance.txt").string());
+  EXPECT_EQ(no_gt.exit_code, 1) << no_gt.output;
+  EXPECT_TRUE(contains(no_gt.output, "--cov needs --gt")) << no_gt.output;
 }
 
 TEST(Cli, RunAndEvalMistakesAreNamed) {

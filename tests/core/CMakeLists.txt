@@ -1,3 +1,3 @@
 ekfslam_add_test(test_core
-  SOURCES test_quaternion.cpp test_pose.cpp test_rigid_fit.cpp test_chi_square.cpp test_random.cpp
+  SOURCES test_quaternion.cpp test_pose.cpp test_pose_error.cpp test_rigid_fit.cpp test_chi_square.cpp test_random.cpp
   DEPS ekfslam::core)

@@ -1,5 +1,5 @@
-// The pose NEES of eval/pose_nees.hpp: the minimal-coordinate covariance against the
-// numerical Jacobian of the minimal error, the NEES of a known error, and the ANEES bounds.
+// The pose NEES of eval/pose_nees.hpp: the NEES of a known error, a covariance that is not
+// positive definite, and the ANEES bounds.
 
 #include <gtest/gtest.h>
 
@@ -10,45 +10,13 @@
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/core/random.hpp"
 #include "ekfslam/eval/pose_nees.hpp"
-#include "support/numerical_jacobian.hpp"
+#include "support/random_pose.hpp"
 
 namespace ekfslam::eval {
 namespace {
 
-core::Pose random_pose(core::RandomSource& rng) {
-  const Vec3 t(rng.normal(0.0, 1.0), rng.normal(0.0, 1.0), rng.normal(0.0, 1.0));
-  const Vec3 w(rng.normal(0.0, 1.0), rng.normal(0.0, 1.0), rng.normal(0.0, 1.0));
-  return {t, core::quat_from_rotation_vector(w)};
-}
-
-Mat7 random_covariance(core::RandomSource& rng) {
-  Mat7 A;
-  for (Eigen::Index r = 0; r < 7; ++r) {
-    for (Eigen::Index c = 0; c < 7; ++c) {
-      A(r, c) = rng.normal(0.0, 0.1);
-    }
-  }
-  return A * A.transpose() + 1e-3 * Mat7::Identity();
-}
-
-TEST(PoseNees, MinimalCovarianceIsTheErrorsJacobianAppliedToP) {
-  core::RandomSource rng(31);
-  for (int trial = 0; trial < 5; ++trial) {
-    const core::Pose estimate = random_pose(rng);
-    // e(truth) near truth = estimate, as a function of the truth's [r, q].
-    const auto error = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
-      const core::Pose truth{x.head<3>(), Quat(x.tail<4>())};
-      return minimal_pose_error(estimate, truth);
-    };
-    Eigen::VectorXd x(7);
-    x << estimate.t, estimate.q;
-    const Eigen::MatrixXd J = test::numerical_jacobian(error, x);
-    const Mat7 P = random_covariance(rng);
-    const Mat6 expected = J * P * J.transpose();
-    const Mat6 actual = minimal_pose_covariance(estimate.q, P);
-    EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << "trial " << trial;
-  }
-}
+using test::random_pose;
+using test::random_pose_covariance;
 
 TEST(PoseNees, AKnownErrorGivesItsMahalanobisDistance) {
   core::RandomSource rng(32);
@@ -57,11 +25,11 @@ TEST(PoseNees, AKnownErrorGivesItsMahalanobisDistance) {
   const core::Pose truth{
       estimate.t + Vec3(0.02, 0.0, 0.0),
       core::quat_multiply(estimate.q, core::quat_from_rotation_vector(Vec3(0, 0, 0.01)))};
-  const Vec6 e = minimal_pose_error(estimate, truth);
+  const Vec6 e = core::minimal_pose_error(estimate, truth);
   EXPECT_NEAR(e[0], 0.02, 1e-12);
   EXPECT_NEAR(e[5], 0.01, 1e-9);
-  const Mat7 P = random_covariance(rng);
-  const Mat6 sigma = minimal_pose_covariance(estimate.q, P);
+  const Mat7 P = random_pose_covariance(rng);
+  const Mat6 sigma = core::minimal_pose_covariance(estimate.q, P);
   EXPECT_NEAR(pose_nees(estimate, P, truth), e.dot(sigma.fullPivLu().solve(e)), 1e-6);
   EXPECT_NEAR(pose_nees(estimate, P, estimate), 0.0, 1e-20);  // q̂* ⊗ q̂ rounds to ~1e-17
 }

@@ -110,8 +110,8 @@ inline core::Pose perturb_pose(const core::Pose& T, const Vec3& delta_position,
 }
 
 // The 6-dof minimal pose error, its covariance and the pose NEES: eval/pose_nees.hpp.
-using eval::minimal_pose_covariance;
-using eval::minimal_pose_error;
+using core::minimal_pose_covariance;
+using core::minimal_pose_error;
 
 /// NEES of the estimated pose against the truth, in the 6 minimal coordinates.
 inline double pose_nees(const EkfState& state, const core::Pose& truth) {

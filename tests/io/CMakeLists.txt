@@ -2,6 +2,7 @@ ekfslam_add_test(test_io
   SOURCES
     io_fixtures.cpp
     test_trajectory.cpp
+    test_pose_covariance_file.cpp
     test_camera_yaml.cpp
     test_open_dataset.cpp
     test_tum_dataset.cpp

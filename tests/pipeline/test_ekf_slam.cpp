@@ -94,6 +94,36 @@ TEST_F(EkfOnWall, AnOverestimatedCovarianceMakesEkfFrResetAndEkfNot) {
   EXPECT_EQ(resets_ekf, 0u);
 }
 
+TEST_F(EkfOnWall, AResetKeepsTheDriftBeforeItInTheReportedCovariance) {
+  // A new process treats its start as exact; the reported world covariance adds the
+  // anchor's own (world_pose_covariance.hpp), so it does not collapse at a reset.
+  MethodConfig pessimistic;
+  pessimistic.ekf.update.pixel_sigma_px = 10.0;
+  const Steps s = run("ekf-fr", pessimistic);
+  std::size_t resets = 0;
+  for (std::size_t k = 1; k < s.steps.size(); ++k) {
+    if (!s.steps[k].filter->reset) {
+      continue;
+    }
+    ++resets;
+    const double before = s.steps[k - 1].pose_covariance->topLeftCorner<3, 3>().trace();
+    const double after = s.steps[k].pose_covariance->topLeftCorner<3, 3>().trace();
+    EXPECT_GE(after, before) << "step " << k;
+  }
+  EXPECT_GT(resets, 0u);
+}
+
+TEST_F(EkfOnWall, VroReportsItsDeadReckoningCovarianceGrowingStepByStep) {
+  const Steps s = run("vro");
+  ASSERT_EQ(s.steps.size(), 20u);
+  EXPECT_TRUE(s.steps[0].pose_covariance->isZero(0.0));  // the first pose is given
+  for (std::size_t k = 1; k < s.steps.size(); ++k) {
+    const double before = s.steps[k - 1].pose_covariance->topLeftCorner<3, 3>().trace();
+    const double after = s.steps[k].pose_covariance->topLeftCorner<3, 3>().trace();
+    EXPECT_GT(after, before) << "step " << k;
+  }
+}
+
 TEST_F(EkfOnWall, SameSeedSameTrajectory) {
   const Steps a = run("ekf-fr", {}, 4);
   const Steps b = run("ekf-fr", {}, 4);

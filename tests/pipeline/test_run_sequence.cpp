@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/eval/trajectory_nees.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
 #include "support/test_data.hpp"
 #include "support/wall_dataset.hpp"
@@ -122,6 +123,21 @@ TEST_F(RunOnWall, WritesEveryFileWithOnePosePerFrame) {
        {"index", "timestamp", "keypoints", "matches", "inliers", "vro_failed", "ms_per_stage"}) {
     EXPECT_TRUE(first.contains(key)) << key;
   }
+  // Every pose but the first (given, so exact) has a covariance, and the NEES of this short
+  // dead-reckoning run against the truth is of a sensible size.
+  const io::PoseCovariances covariances =
+      io::read_pose_covariances(out.path() / "a" / "pose_covariance.txt");
+  ASSERT_EQ(covariances.size(), 8u);
+  for (std::size_t i = 0; i < covariances.size(); ++i) {
+    EXPECT_EQ(covariances[i].timestamp, trajectory[i].timestamp);
+  }
+  const eval::TrajectoryNees nees = eval::evaluate_nees(truth, trajectory, covariances);
+  EXPECT_EQ(nees.poses, 7u);
+  EXPECT_EQ(nees.skipped, 1u);
+  // Measured 2.97 (6 dof): neither overconfident (≫ 6) nor inflated (≪ 6).
+  EXPECT_GT(nees.pose.mean, 0.5);
+  EXPECT_LT(nees.pose.mean, 12.0);
+
   const auto summary = nlohmann::json::parse(read_file(out.path() / "a" / "summary.json"));
   for (const char* key :
        {"method", "frames", "vro_failures", "ms_per_frame", "ms_per_stage", "fps", "seed"}) {

@@ -23,7 +23,6 @@
 namespace ekfslam::sim {
 namespace {
 
-using eval::Vec6;
 
 const FeatureScene& scene() {
   static const FeatureScene s{FeatureSceneConfig{}};
@@ -177,7 +176,7 @@ TEST(FeatureSimulation, VisualRangeOdometryOnItRecoversTheTrueMotion) {
     }
     ASSERT_TRUE(r.ok()) << frontend::to_string(r.status);
     const core::Pose u = core::compose(core::inverse(s.true_pose(k - 1)), s.true_pose(k));
-    const Vec6 e = eval::minimal_pose_error(r.T_prev_cur, u);
+    const Vec6 e = core::minimal_pose_error(r.T_prev_cur, u);
     EXPECT_LT(e.head<3>().norm(), 0.04) << k;  // of 3 cm driven
     EXPECT_LT(e.tail<3>().norm(), 0.015) << k;
     EXPECT_GT(r.inliers, 80u);

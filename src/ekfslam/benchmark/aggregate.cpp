@@ -11,7 +11,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The values of one metric over a row's successful runs.
 struct Samples {
-  std::vector<double> ate, rpe_t, rpe_r, epen, gap, resets, failures, ms, cpu_ms, fps;
+  std::vector<double> ate, rpe_t, rpe_r, epen, gap, nees, resets, failures, ms, cpu_ms, fps;
 
   void add(const JobResult& r, const Sequence& sequence) {
     const auto& m = r.metrics;
@@ -20,6 +20,7 @@ struct Samples {
     rpe_r.push_back(m ? m->rpe_rot_rmse_deg_per_s : kNaN);
     epen.push_back(m && sequence.is_loop ? m->epen_pct : kNaN);
     gap.push_back(r.loop.loop_closure_error_m);
+    nees.push_back(r.nees ? r.nees->pose.median : kNaN);
     resets.push_back(r.summary.filter_steps > 0 ? static_cast<double>(r.summary.resets) : kNaN);
     failures.push_back(static_cast<double>(r.summary.vro_failures));
     ms.push_back(r.summary.ms_per_frame);
@@ -90,6 +91,7 @@ std::vector<MethodRow> aggregate(const std::vector<Sequence>& sequences,
     row.rpe_rot_deg_per_s = statistic(s.rpe_r);
     row.epen_pct = statistic(s.epen);
     row.loop_gap_m = statistic(s.gap);
+    row.nees_median = statistic(s.nees);
     row.resets = statistic(s.resets);
     row.failures = statistic(s.failures);
     row.ms_per_frame = statistic(s.ms);

@@ -36,6 +36,7 @@ struct MethodRow {
   Statistic rpe_rot_deg_per_s;
   Statistic epen_pct;          ///< loops only (Sequence::is_loop), length from the ground truth
   Statistic loop_gap_m;        ///< |last − first| of the estimate
+  Statistic nees_median;       ///< median pose NEES of a run (6 dof), where it has covariances
   Statistic resets;            ///< EKF methods only
   Statistic failures;          ///< steps whose VRO / baseline odometry failed
   Statistic ms_per_frame;      ///< wall time of Estimator::process

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ekfslam/eval/trajectory_metrics.hpp"
+#include "ekfslam/eval/trajectory_nees.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 
 namespace ekfslam::benchmark {
@@ -33,6 +34,9 @@ struct JobResult {
   pipeline::RunSummary summary;
   /// Against the sequence's ground truth, when it has one.
   std::optional<eval::TrajectoryMetrics> metrics;
+  /// The NEES of the poses against the ground truth, when it has one and the method reports
+  /// pose covariances.
+  std::optional<eval::TrajectoryNees> nees;
   /// The estimate alone: |last − first| and its own length.
   eval::LoopMetrics loop;
   double wall_s = 0.0;            ///< the job's whole time: loading, running, evaluating, writing

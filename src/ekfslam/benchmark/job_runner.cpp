@@ -62,6 +62,10 @@ JobResult run_job(const Sequence& sequence, const Job& job, const RunnerOptions&
     if (dataset->ground_truth()) {
       result.metrics =
           eval::evaluate_trajectory(*dataset->ground_truth(), writer.trajectory(), options.eval);
+      if (!writer.pose_covariances().empty()) {
+        result.nees = eval::evaluate_nees(*dataset->ground_truth(), writer.trajectory(),
+                                          writer.pose_covariances(), options.eval.max_dt_s);
+      }
     }
     result.loop = eval::evaluate_loop(writer.trajectory());
   } catch (const std::exception& e) {

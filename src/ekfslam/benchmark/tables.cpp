@@ -67,6 +67,7 @@ const std::vector<Column>& metric_columns() {
       {"RPE [deg/s]", "rpe_rot_deg_per_s", &MethodRow::rpe_rot_deg_per_s, 3},
       {"EPEN [%]", "epen_pct", &MethodRow::epen_pct, 2},
       {"\\|end − start\\| [m]", "loop_gap_m", &MethodRow::loop_gap_m, 3},
+      {"NEES median", "nees_median", &MethodRow::nees_median, 1},
       {"resets", "resets", &MethodRow::resets, 1},
       {"failures", "failures", &MethodRow::failures, 1},
       {"ms/frame", "ms_per_frame", &MethodRow::ms_per_frame, 1},
@@ -113,6 +114,7 @@ nlohmann::json job_json(const SuiteReport& report, const JobResult& r) {
   j["cpu_ms_per_frame"] = r.summary.cpu_ms_per_frame;
   j["fps"] = r.summary.fps;
   j["metrics"] = r.metrics ? eval::to_json(*r.metrics) : nlohmann::json(nullptr);
+  j["nees"] = r.nees ? eval::to_json(*r.nees) : nlohmann::json(nullptr);
   j["loop"] = eval::to_json(r.loop);
   return j;
 }
@@ -151,7 +153,10 @@ std::string markdown_table(const SuiteReport& report) {
   md << "- ATE RMSE after a rigid SE(3) alignment; RPE RMSE over 1 s; EPEN = endpoint error "
      << "/ ground-truth path length, for loops only (ground truth ends within "
      << fixed(100.0 * o.search.loop_max_gap_ratio, 0) << " % of its length from its start); "
-     << "|end − start| of the estimate; failures = steps whose odometry failed (per run); "
+     << "|end − start| of the estimate; NEES median = the median over a run's poses of the "
+     << "pose NEES against the ground truth with the covariance the method reports (6 dof: "
+     << "≈ 5.3 when consistent, docs/metrics.md); failures = steps whose odometry failed (per "
+        "run); "
      << "ms/frame = the estimator's wall time per frame, without reading the frame; CPU "
      << "ms/frame = its thread's CPU time, which other processes on the cores do not "
      << "inflate; fps = 1000 / ms/frame\n\n";

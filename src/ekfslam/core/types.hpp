@@ -9,6 +9,7 @@ namespace ekfslam {
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Quat = Eigen::Vector4d;  // [w, x, y, z], Hamilton convention
 using Mat2 = Eigen::Matrix2d;
 using Mat3 = Eigen::Matrix3d;

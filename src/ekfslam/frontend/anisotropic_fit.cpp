@@ -8,7 +8,6 @@ namespace ekfslam::frontend {
 namespace {
 
 using Mat36 = Eigen::Matrix<double, 3, 6>;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 }  // namespace
 

@@ -3,6 +3,7 @@ ekfslam_add_module(io
     text_fields.cpp
     output_folder.cpp
     trajectory.cpp
+    pose_covariance_file.cpp
     camera_yaml.cpp
     image_loading.cpp
     dataset.cpp

@@ -138,7 +138,8 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
   step.ms_per_stage.emplace_back("ekf_consistency", diag.consistency_ms);
   step.ms_per_stage.emplace_back("ekf_map", diag.map_ms);
   step.T_world_cam = state_.T_world_cam();
-  step.pose_covariance = state_.P.topLeftCorner<7, 7>();
+  world_pose_covariance_ = world_covariance_.of(step.T_world_cam, state_.P.topLeftCorner<7, 7>());
+  step.pose_covariance = world_pose_covariance_;
   step.filter = std::move(diag);
   return step;
 }
@@ -292,6 +293,7 @@ std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
   diag.ransac_ms = before.ransac_ms;
   diag.update_ms = before.update_ms;
   diag.consistency_ms = before.consistency_ms;
+  world_covariance_.anchor(T_world_previous, world_pose_covariance_);
   start_process(T_world_previous, P_pose, vro_.previous_features(), candidates, camera, diag);
   diag.reset = true;
   return filter_step(camera, vro, icm, diag);  // step k again, in the new process
@@ -317,6 +319,7 @@ bool EkfSlamEstimator::restart_if_unhealthy(const camera::PinholeCamera& camera,
   for (const frontend::Match& m : vro.inlier_matches) {
     candidates.push_back(m.current);
   }
+  world_covariance_.anchor(T_world_previous, world_pose_covariance_);
   start_process(T, P_pose, vro_.current_features(), candidates, camera, diag);
   diag.reset = true;
   diag.reset_reason = finite ? "covariance" : "non_finite";

@@ -17,6 +17,7 @@
 #include "ekfslam/filter/map_management.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
+#include "ekfslam/pipeline/world_pose_covariance.hpp"
 
 namespace ekfslam::pipeline {
 
@@ -94,6 +95,10 @@ class EkfSlamEstimator : public Estimator {
   bool reset_pending_ = false;  ///< a VRO failure: ekf-fr starts anew at the next good frame
   filter::EkfState state_;
   frontend::Descriptors map_descriptors_;  ///< row i describes state_.features[i]
+  /// The current process's anchor (reset: x̂_{k−1|k−1}) and the world covariance of the last
+  /// reported pose: StepResult::pose_covariance carries the drift before the last reset.
+  WorldPoseCovariance world_covariance_;
+  Mat7 world_pose_covariance_ = Mat7::Zero();
 };
 
 }  // namespace ekfslam::pipeline

@@ -69,7 +69,9 @@ struct FilterDiagnostics {
 struct StepResult {
   double timestamp = 0.0;
   core::Pose T_world_cam;
-  /// Covariance of [r, q] (7×7) where the method has one.
+  /// Covariance of [r, q] (7×7) in the world frame where the method has one: vro's
+  /// dead-reckoning covariance, the EKF's pose covariance plus, after a reset, the drift before
+  /// it (world_pose_covariance.hpp).
   std::optional<Mat7> pose_covariance;
   // Visual-range odometry of this step.
   bool vro_failed = false;

@@ -1,6 +1,7 @@
 #include "ekfslam/pipeline/run_writer.hpp"
 
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/core/pose_error.hpp"
 #include "ekfslam/io/output_folder.hpp"
 
 namespace ekfslam::pipeline {
@@ -112,6 +113,10 @@ void RunWriter::on_step(std::size_t frame_index, const StepResult& step) {
   log_ << step_to_json(frame_index, step).dump() << '\n';
   if (is_finite(step.T_world_cam)) {
     trajectory_.push_back({step.timestamp, step.T_world_cam});
+    if (step.pose_covariance) {
+      covariances_.push_back({step.timestamp, core::minimal_pose_covariance(
+                                                  step.T_world_cam.q, *step.pose_covariance)});
+    }
   }
 }
 
@@ -127,6 +132,9 @@ void RunWriter::on_frame_error(std::size_t frame_index, double timestamp,
 void RunWriter::finish(const RunSummary& summary, const nlohmann::json& extra) {
   log_.flush();
   io::write_tum_trajectory(dir_ / "trajectory.txt", trajectory_);
+  if (!covariances_.empty()) {
+    io::write_pose_covariances(dir_ / "pose_covariance.txt", covariances_);
+  }
   std::ofstream out(dir_ / "summary.json");
   out << summary_to_json(summary, extra).dump(2) << '\n';
   if (!out || !log_) {

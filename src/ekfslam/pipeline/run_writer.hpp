@@ -1,6 +1,8 @@
 #pragma once
 // Writes what a run produced into its output folder:
 //   trajectory.txt  TUM trajectory (T_world_cam), one pose per processed frame
+//   pose_covariance.txt  the covariance of each pose of trajectory.txt, where the method has
+//                   one (io/pose_covariance_file.hpp), for `ekfslam eval --cov`
 //   log.jsonl       one JSON object per frame (see step_to_json)
 //   summary.json    the run's figures (RunSummary) plus what the caller adds (seed, config)
 
@@ -11,6 +13,7 @@
 #include <fstream>
 #include <string>
 
+#include "ekfslam/io/pose_covariance_file.hpp"
 #include "ekfslam/io/trajectory.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 
@@ -38,16 +41,20 @@ class RunWriter : public RunObserver {
   void on_frame_error(std::size_t frame_index, double timestamp,
                       const std::string& message) override;
 
-  /// Writes trajectory.txt and summary.json.
+  /// Writes trajectory.txt, pose_covariance.txt (when a step had a covariance) and
+  /// summary.json.
   void finish(const RunSummary& summary, const nlohmann::json& extra);
 
   const io::Trajectory& trajectory() const { return trajectory_; }
+  /// The covariance of each pose of trajectory() that has one (minimal coordinates).
+  const io::PoseCovariances& pose_covariances() const { return covariances_; }
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   std::filesystem::path dir_;
   std::ofstream log_;
   io::Trajectory trajectory_;
+  io::PoseCovariances covariances_;
 };
 
 }  // namespace ekfslam::pipeline

@@ -1,6 +1,7 @@
 #pragma once
 // `vro`: dead reckoning with visual-range odometry (SPEC §2, §7):
-// r_k = r_{k−1} + R(q_{k−1}) Δr,  q_k = q_{k−1} ⊗ Δq.
+// r_k = r_{k−1} + R(q_{k−1}) Δr,  q_k = q_{k−1} ⊗ Δq, and its covariance
+// P_k = F P_{k−1} Fᵀ + G Q_k Gᵀ from the first pose (taken as exact).
 
 #include <cstdint>
 
@@ -23,6 +24,7 @@ class VroEstimator : public Estimator {
   frontend::VisualRangeOdometry vro_;
   core::RandomSource rng_;
   core::Pose T_world_cam_;
+  Mat7 P_ = Mat7::Zero();
 };
 
 }  // namespace ekfslam::pipeline
