@@ -47,16 +47,18 @@ TEST_F(ReportOnWall, RunFoldersNameTheirDatasetAndGroundTruth) {
 
 TEST_F(ReportOnWall, HasEverySectionAndAPlotOfEach) {
   const std::string html = build_report(runs_->run_dirs());
-  for (const char* id : {"summary", "trajectories", "error", "consistency", "nis", "timing"}) {
+  for (const char* id :
+       {"summary", "trajectories", "error", "nees", "consistency", "nis", "timing"}) {
     EXPECT_TRUE(contains(html, std::string("<section id=\"") + id + "\">")) << id;
   }
-  // trajectories 2, error 1, consistency timeline 2 and NIS 1 (ekf-fr only), timing 2
-  EXPECT_EQ(count_occurrences(html, "<svg xmlns="), 8u);
-  EXPECT_EQ(count_occurrences(html, "<svg class=\"plot-area\""), 8u);
+  // trajectories 2, error 1, NEES 1, consistency timeline 2 and NIS 1 (ekf-fr only), timing 2
+  EXPECT_EQ(count_occurrences(html, "<svg xmlns="), 9u);
+  EXPECT_EQ(count_occurrences(html, "<svg class=\"plot-area\""), 9u);
   EXPECT_FALSE(contains(html, "no data"));
   for (const char* label :
        {">vro</text>", ">ekf</text>", ">ekf-fr</text>", ">ground truth</text>", "χ²(2) density",
-        "Pass ratio of the consistency test · ekf-fr", "Stable features · ekf-fr"}) {
+        "Pass ratio of the consistency test · ekf-fr", "Stable features · ekf-fr",
+        "Pose NEES against the ground truth (6 dof)"}) {
     EXPECT_TRUE(contains(html, label)) << label;
   }
 }

@@ -118,7 +118,7 @@ TEST_F(ReportInBrowser, LoadsWithoutErrorsAndKeepsEveryPlot) {
   // Every plot survived parsing as SVG, with its drawing inside.
   const std::string source = read_text_file(report_);
   const std::size_t plots = count_occurrences(source, "<svg xmlns=");
-  EXPECT_EQ(plots, 8u);
+  EXPECT_EQ(plots, 9u);
   EXPECT_EQ(count_occurrences(dom, "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\""),
             plots);
   const auto areas = test::element_contents(dom, "<svg class=\"plot-area\"", "</svg>");

@@ -81,13 +81,14 @@ nlohmann::json to_json(const NeesStats& s) {
 
 }  // namespace
 
-TrajectoryNees evaluate_nees(const io::Trajectory& gt, const io::Trajectory& est,
-                             const io::PoseCovariances& covariances, double max_dt_s) {
+std::vector<PoseNeesSample> pose_nees_samples(const io::Trajectory& gt, const io::Trajectory& est,
+                                              const io::PoseCovariances& covariances,
+                                              double max_dt_s, std::size_t* skipped) {
   const std::vector<std::optional<std::size_t>> of_pose = covariance_of_each_pose(est, covariances);
   const std::vector<IndexPair> pairs = associate(gt, est, max_dt_s);
   require_overlap(gt, est, pairs);
-  TrajectoryNees out;
-  std::vector<double> pose, position, rotation;
+  std::vector<PoseNeesSample> samples;
+  std::size_t not_positive_definite = 0;
   for (const IndexPair& pair : pairs) {
     if (!of_pose[pair.est]) {
       continue;
@@ -96,14 +97,32 @@ TrajectoryNees evaluate_nees(const io::Trajectory& gt, const io::Trajectory& est
     const Vec6 e = core::minimal_pose_error(est[pair.est].T_world_cam, gt[pair.gt].T_world_cam);
     const auto nees = mahalanobis<6>(e, sigma);
     if (!nees) {
-      ++out.skipped;
+      ++not_positive_definite;
       continue;
     }
-    pose.push_back(*nees);
-    position.push_back(*mahalanobis<3>(e.head<3>(), sigma.topLeftCorner<3, 3>()));
-    rotation.push_back(*mahalanobis<3>(e.tail<3>(), sigma.bottomRightCorner<3, 3>()));
+    // The blocks of a positive-definite matrix are positive definite.
+    samples.push_back({est[pair.est].timestamp, *nees,
+                       *mahalanobis<3>(e.head<3>(), sigma.topLeftCorner<3, 3>()),
+                       *mahalanobis<3>(e.tail<3>(), sigma.bottomRightCorner<3, 3>())});
   }
-  out.poses = pose.size();
+  if (skipped) {
+    *skipped = not_positive_definite;
+  }
+  return samples;
+}
+
+TrajectoryNees evaluate_nees(const io::Trajectory& gt, const io::Trajectory& est,
+                             const io::PoseCovariances& covariances, double max_dt_s) {
+  TrajectoryNees out;
+  const std::vector<PoseNeesSample> samples =
+      pose_nees_samples(gt, est, covariances, max_dt_s, &out.skipped);
+  std::vector<double> pose, position, rotation;
+  for (const PoseNeesSample& s : samples) {
+    pose.push_back(s.pose);
+    position.push_back(s.position);
+    rotation.push_back(s.rotation);
+  }
+  out.poses = samples.size();
   out.pose = stats(6.0, pose);
   out.position = stats(3.0, position);
   out.rotation = stats(3.0, rotation);

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <nlohmann/json_fwd.hpp>
+#include <vector>
 
 #include "ekfslam/io/pose_covariance_file.hpp"
 #include "ekfslam/io/trajectory.hpp"
@@ -26,6 +27,14 @@ struct NeesStats {
   double inside_fraction = 0.0;  ///< of the poses with lower ≤ NEES ≤ upper
 };
 
+/// The NEES of one estimated pose.
+struct PoseNeesSample {
+  double timestamp = 0.0;  ///< the estimated pose's
+  double pose = 0.0;       ///< 6 dof
+  double position = 0.0;   ///< 3 dof
+  double rotation = 0.0;   ///< 3 dof
+};
+
 struct TrajectoryNees {
   std::size_t poses = 0;    ///< associated poses with a positive-definite covariance
   std::size_t skipped = 0;  ///< associated poses whose covariance is not positive definite
@@ -34,9 +43,16 @@ struct TrajectoryNees {
   NeesStats rotation;       ///< 3 dof
 };
 
-/// Every figure above; all NaN when no pose counts. Throws InputError when a covariance's
-/// timestamp matches no pose of `est` (|dt| < 1 µs: the file belongs to another run) or
-/// fewer than 3 poses were associated with `gt`.
+/// The NEES of every associated pose with a positive-definite covariance, in ground-truth
+/// order, and the number of those whose covariance is not (`skipped`, may be null). Throws
+/// InputError when a covariance's timestamp matches no pose of `est` (|dt| < 1 µs: the file
+/// belongs to another run) or fewer than 3 poses were associated with `gt`.
+std::vector<PoseNeesSample> pose_nees_samples(const io::Trajectory& gt, const io::Trajectory& est,
+                                              const io::PoseCovariances& covariances,
+                                              double max_dt_s = 0.02,
+                                              std::size_t* skipped = nullptr);
+
+/// The statistics of pose_nees_samples(); all NaN when no pose counts. Throws as it does.
 TrajectoryNees evaluate_nees(const io::Trajectory& gt, const io::Trajectory& est,
                              const io::PoseCovariances& covariances, double max_dt_s = 0.02);
 

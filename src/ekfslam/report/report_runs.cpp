@@ -7,6 +7,7 @@
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/eval/ate.hpp"
+#include "ekfslam/eval/trajectory_nees.hpp"
 
 namespace ekfslam::report {
 namespace {
@@ -38,6 +39,12 @@ void evaluate(ReportRun& run, double time_origin) {
     if (r.ground_truth) {
       run.metrics = eval::evaluate_trajectory(*r.ground_truth, r.trajectory);
       run.position_error = position_error_over_time(*r.ground_truth, r.trajectory, time_origin);
+      if (!r.pose_covariances.empty()) {
+        for (const eval::PoseNeesSample& s :
+             eval::pose_nees_samples(*r.ground_truth, r.trajectory, r.pose_covariances)) {
+          run.pose_nees.push_back({s.timestamp - time_origin, s.pose});
+        }
+      }
     }
   } catch (const InputError& e) {
     run.notes.push_back(std::string("not evaluated: ") + e.what());

@@ -1,6 +1,6 @@
 #pragma once
 // The runs of a report, read and evaluated once: each with its label and colour in every
-// plot, its metrics against ground truth and its position error over time.
+// plot, its metrics against ground truth, its position error and pose NEES over time.
 
 #include <optional>
 #include <string>
@@ -21,6 +21,8 @@ struct ReportRun {
   /// (time since ReportRuns::time_origin [s], |p_gt − T_gt_est p_est| [m]) per associated
   /// pose, after the rigid alignment of the ATE (eval::compute_ate).
   std::vector<PlotPoint> position_error;
+  /// (time [s], pose NEES) per associated pose with a covariance (eval::pose_nees_samples).
+  std::vector<PlotPoint> pose_nees;
   std::vector<std::string> notes;  ///< what could not be evaluated, and why
 };
 

@@ -18,6 +18,10 @@ std::string trajectory_section(const ReportRuns& runs);
 /// Position error over time after the ATE's rigid alignment, one line per run.
 std::string error_section(const ReportRuns& runs);
 
+/// The pose NEES over time of every run with pose covariances and ground truth (log scale),
+/// with the 95 % bounds of χ²(6).
+std::string nees_section(const ReportRuns& runs);
+
 /// For every run that ran the consistency test (ekf-fr): pass ratio and stable features per
 /// step, with the resets marked.
 std::string consistency_section(const ReportRuns& runs);

@@ -89,6 +89,9 @@ RunRecord read_run(const fs::path& dir, const std::optional<fs::path>& ground_tr
   run.method = run.summary.value("method", std::string("?"));
   read_log(dir / "log.jsonl", run);
   run.trajectory = io::read_tum_trajectory(dir / "trajectory.txt");
+  if (fs::is_regular_file(dir / "pose_covariance.txt", ec)) {
+    run.pose_covariances = io::read_pose_covariances(dir / "pose_covariance.txt");
+  }
 
   if (ground_truth_file) {
     run.ground_truth_file = *ground_truth_file;

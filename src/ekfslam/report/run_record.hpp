@@ -1,7 +1,8 @@
 #pragma once
 // What `ekfslam run ... --out DIR` wrote, read back for the report: summary.json,
-// log.jsonl (one JSON object per frame, see pipeline/run_writer.hpp) and trajectory.txt,
-// plus the ground truth the run names (or one given instead).
+// log.jsonl (one JSON object per frame, see pipeline/run_writer.hpp), trajectory.txt and,
+// where the method wrote it, pose_covariance.txt, plus the ground truth the run names (or
+// one given instead).
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ekfslam/io/pose_covariance_file.hpp"
 #include "ekfslam/io/trajectory.hpp"
 
 namespace ekfslam::report {
@@ -39,6 +41,7 @@ struct RunRecord {
   std::vector<RunStep> steps;
   std::size_t frame_errors = 0;  ///< log lines of frames that could not be read
   io::Trajectory trajectory;
+  io::PoseCovariances pose_covariances;     ///< empty: the method wrote none
   std::filesystem::path ground_truth_file;  ///< empty: no ground truth
   std::optional<io::Trajectory> ground_truth;
   /// Why the run has no ground truth although one was named (a file that is gone), or "".

@@ -1,12 +1,15 @@
-// The trajectory plots and the position error over time.
+// The trajectory plots, the position error and the pose NEES over time.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/types.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
 #include "ekfslam/report/markup.hpp"
@@ -117,6 +120,48 @@ std::string error_section(const ReportRuns& runs) {
                          " s), with T the rigid (SE(3), no scale) least-squares alignment "
                          "of the whole run that its ATE uses; the RMSE of each line is its ATE in "
                          "the summary. Runs without ground truth have no line.") +
+         "</section>\n";
+}
+
+std::string nees_section(const ReportRuns& runs) {
+  constexpr double kPoseDof = 6.0;
+  constexpr double kNeesFloor = 1e-2;  // the first poses, known almost exactly, stay on the plot
+  SvgPlot plot({.title = "Pose NEES against the ground truth (6 dof)",
+                .x_label = kTimeAxisLabel,
+                .y_label = "log10 NEES",
+                .width = 1000,
+                .height = 360,
+                .y_min = std::log10(kNeesFloor)});
+  double t0 = std::numeric_limits<double>::infinity();
+  double t1 = -t0;
+  for (const ReportRun& run : runs.runs) {
+    std::vector<PlotPoint> log_nees;
+    for (const PlotPoint& p : run.pose_nees) {
+      log_nees.push_back({p.x, std::log10(std::max(p.y, kNeesFloor))});
+      t0 = std::min(t0, p.x);
+      t1 = std::max(t1, p.x);
+    }
+    if (!log_nees.empty()) {
+      plot.add_line(run.label, std::move(log_nees), run.colour);
+    }
+  }
+  if (!(t1 >= t0)) {
+    return "<section id=\"nees\">\n<h2>Pose NEES</h2>\n<p class=\"note\">No run has both pose "
+           "covariances (pose_covariance.txt: vro, ekf, ekf-fr) and ground truth.</p>\n"
+           "</section>\n";
+  }
+  for (const double probability : {0.025, 0.975}) {
+    const double bound = std::log10(core::chi_square_quantile(probability, kPoseDof));
+    plot.add_line("", {{t0, bound}, {t1, bound}}, kGroundTruthColour, LineStyle::dashed);
+  }
+  return "<section id=\"nees\">\n<h2>Pose NEES</h2>\n" +
+         html_figure(plot.render(),
+                     "e<sup>T</sup> Σ<sup>−1</sup> e of every pose with a covariance against "
+                     "the ground truth, e = [position error; rotation error] (docs/metrics.md), "
+                     "Σ the covariance the method reports; the dashed lines are the 95 % bounds "
+                     "of χ²(6) (1.24 and 14.4). Above them the method claims more than it "
+                     "knows; below them it is cautious. No alignment: the runs start at the "
+                     "ground-truth pose.") +
          "</section>\n";
 }
 
