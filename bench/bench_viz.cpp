@@ -14,7 +14,6 @@
 // Run with `make bench` (Release build).
 
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
@@ -26,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "ekfslam/core/process_memory.hpp"
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
@@ -185,9 +185,7 @@ BENCHMARK_CAPTURE(BM_EncodeOverlay, 7scenes_avc1, "7scenes", "avc1")
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As the ekfslam app does (apps/ekfslam/main.cpp).
-  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  core::retain_freed_memory();  // as the ekfslam app does
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

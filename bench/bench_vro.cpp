@@ -9,7 +9,6 @@
 // Run with `make bench` (Release build).
 
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <opencv2/core/utility.hpp>
 
@@ -18,6 +17,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "ekfslam/core/process_memory.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
@@ -121,10 +121,7 @@ BENCHMARK_CAPTURE(BM_VroStep, 7scenes640_orb, "7scenes", frontend::FeatureType::
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As the ekfslam app does (apps/ekfslam/main.cpp): keep SIFT's large buffers in the process
-  // instead of returning them to the OS after every frame.
-  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  core::retain_freed_memory();  // as the ekfslam app does
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

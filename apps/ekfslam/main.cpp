@@ -1,7 +1,5 @@
 // ekfslam — EKF-SLAM with a filter consistency test for 3-D cameras.
 
-#include <malloc.h>
-
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
@@ -10,13 +8,10 @@
 
 #include "commands.hpp"
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/core/process_memory.hpp"
 
 int main(int argc, char** argv) {
-  // SIFT allocates and frees large buffers at every frame; glibc's default returns them to
-  // the OS each time, and the page faults that follow tripled SIFT's time at 640x480.
-  // Keep freed memory in the process instead (bounded by the largest frame's working set).
-  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  ekfslam::core::retain_freed_memory();
 
   CLI::App app{
       "ekfslam: 6-DOF pose and map from a 3-D camera (ToF or RGB-D) by EKF-SLAM with a filter "

@@ -1,3 +1,4 @@
 ekfslam_add_test(test_core
   SOURCES test_quaternion.cpp test_pose.cpp test_rigid_fit.cpp test_chi_square.cpp test_random.cpp
+    test_process_memory.cpp
   DEPS ekfslam::core)

@@ -1,3 +1,3 @@
 ekfslam_add_module(core
-  SOURCES quaternion.cpp pose.cpp rigid_fit.cpp chi_square.cpp random.cpp
+  SOURCES quaternion.cpp pose.cpp rigid_fit.cpp chi_square.cpp random.cpp process_memory.cpp
   DEPS Eigen3::Eigen Boost::headers)
