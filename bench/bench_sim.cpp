@@ -9,28 +9,19 @@
 
 #include <string>
 
-#include "ekfslam/sim/loop_trajectory.hpp"
-#include "ekfslam/sim/scenarios.hpp"
-#include "ekfslam/sim/simulation.hpp"
-#include "ekfslam/sim/tof_camera.hpp"
+#include "ekfslam/sim/loop_renderer.hpp"
 
 namespace {
 
 using namespace ekfslam;
 
 void BM_RenderFrame(benchmark::State& state, const std::string& scenario_name) {
-  const sim::Scenario& scenario = sim::find_scenario(scenario_name);
-  const sim::World world = sim::build_world(scenario);
-  const sim::TofCamera camera{sim::TofCameraConfig{}};
-  const io::Trajectory truth =
-      sim::loop_trajectory(world.path, world.terrain, sim::RobotMount{}, 0.3, 10.0);
+  const sim::LoopRenderer renderer(sim::find_scenario(scenario_name), {});
   std::size_t k = 0;
   for (auto _ : state) {
-    core::RandomSource rng = sim::frame_noise_source(0, k);
-    const auto& pose = truth[k % truth.size()];
-    io::Frame frame = camera.render(world.scene, pose.T_world_cam, pose.timestamp, rng);
+    io::Frame frame = renderer.render(k);
     benchmark::DoNotOptimize(frame.range.data);
-    k += 7;  // a different view each time
+    k += 7;  // a different view each time (past the loop's end: the next laps)
   }
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

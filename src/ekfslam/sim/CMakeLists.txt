@@ -9,5 +9,6 @@ ekfslam_add_module(sim
     tof_camera.cpp
     scenarios.cpp
     simulation.cpp
+    loop_renderer.cpp
     feature_simulation.cpp
   DEPS ekfslam::io ekfslam::feature_types ekfslam::camera ekfslam::core embree opencv_core opencv_imgproc)

@@ -4,6 +4,7 @@
 
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/io/tof_folder_writer.hpp"
+#include "ekfslam/sim/loop_renderer.hpp"
 
 namespace ekfslam::sim {
 
@@ -14,25 +15,20 @@ core::RandomSource frame_noise_source(std::uint64_t seed, std::size_t index) {
 
 SimulationStats simulate(const Scenario& scenario, const std::filesystem::path& out_dir,
                          const SimulationOptions& options) {
-  const TofCamera camera(options.camera);
+  const LoopRenderer renderer(scenario, options);
   SimulationStats stats;
-  const auto build_start = core::now();
-  const World world = build_world(scenario);
-  stats.build_ms = core::ms_since(build_start);
-  io::Trajectory truth =
-      loop_trajectory(world.path, world.terrain, options.mount, options.speed_mps, options.fps);
+  stats.build_ms = renderer.build_ms();
+  stats.path_length_m = renderer.world().path.length();
+  io::Trajectory truth = renderer.loop();
   if (options.max_frames && *options.max_frames < truth.size()) {
     truth.resize(*options.max_frames);
   }
-  stats.path_length_m = world.path.length();
 
   io::TofFolderWriter writer(out_dir, options.camera.intrinsics, camera::RangeType::radial);
   double render_ms = 0.0, write_ms = 0.0;
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    core::RandomSource rng = frame_noise_source(options.seed, k);
     const auto render_start = core::now();
-    const io::Frame frame =
-        camera.render(world.scene, truth[k].T_world_cam, truth[k].timestamp, rng);
+    const io::Frame frame = renderer.render(k);
     render_ms += core::ms_since(render_start);
     const auto write_start = core::now();
     writer.add(frame);
