@@ -53,6 +53,7 @@ demo: build
 bench: build
 	@$(BUILD_DIR)/bench/bench_core
 	@$(BUILD_DIR)/bench/bench_vro
+	@$(BUILD_DIR)/bench/bench_estimators
 	@$(BUILD_DIR)/bench/bench_viz
 	@$(BUILD_DIR)/bench/bench_sim
 
