@@ -3,10 +3,18 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <cstring>
 
 namespace ekfslam::core {
 namespace {
+
+/// Writes a byte of every page of `block` through a volatile pointer, so that the compiler
+/// cannot drop the writes of a block that is freed unread, and every page becomes resident.
+void touch_pages(char* block, std::size_t bytes) {
+  volatile char* pages = block;
+  for (std::size_t i = 0; i < bytes; i += 4096) {
+    pages[i] = 1;
+  }
+}
 
 TEST(ProcessMemory, ParsesResidentAndPeakFromAStatusText) {
   const ProcessMemory memory = parse_proc_status(
@@ -26,10 +34,10 @@ TEST(ProcessMemory, ThisProcessPeakCoversItsResidentSetAndGrowsWithTouchedMemory
   const ProcessMemory before = process_memory();
   EXPECT_GT(before.rss_kib, 0u);
   EXPECT_GE(before.peak_rss_kib, before.rss_kib);
-  constexpr std::size_t kBytes = std::size_t{256} << 20;  // above any peak of this test
+  constexpr std::size_t kBytes = std::size_t{64} << 20;  // above any peak of this test
   char* block = static_cast<char*>(std::malloc(kBytes));
   ASSERT_NE(block, nullptr);
-  std::memset(block, 1, kBytes);
+  touch_pages(block, kBytes);
   const ProcessMemory touched = process_memory();
   EXPECT_GE(touched.rss_kib, before.rss_kib + (kBytes >> 10) * 9 / 10);
   EXPECT_GE(touched.peak_rss_kib, touched.rss_kib);
@@ -51,7 +59,7 @@ TEST(ProcessMemory, RetainedFreedMemoryStaysInTheProcess) {
   constexpr std::size_t kBytes = std::size_t{32} << 20;  // glibc would mmap and unmap it
   char* block = static_cast<char*>(std::malloc(kBytes));
   ASSERT_NE(block, nullptr);
-  std::memset(block, 1, kBytes);
+  touch_pages(block, kBytes);
   const ProcessMemory touched = process_memory();
   std::free(block);
   const ProcessMemory freed = process_memory();
