@@ -7,6 +7,7 @@
 
 #include "ekfslam/config/config.hpp"
 #include "ekfslam/io/camera_yaml.hpp"
+#include "ekfslam/io/pose_covariance_file.hpp"
 #include "ekfslam/io/sr4000_dat.hpp"
 #include "ekfslam/io/tof_frame_list.hpp"
 #include "ekfslam/io/trajectory.hpp"
@@ -27,6 +28,16 @@ void parse_tum_trajectory(std::string_view bytes) {
     require(std::isfinite(pose.timestamp), "finite timestamp");
     require(pose.T_world_cam.t.allFinite(), "finite position");
     require(std::abs(pose.T_world_cam.q.norm() - 1.0) < 1e-9, "unit quaternion");
+  }
+}
+
+void parse_pose_covariances(std::string_view bytes) {
+  std::istringstream in{std::string(bytes)};
+  for (const io::StampedCovariance& entry : io::parse_pose_covariances(in, "pose_covariance.txt")) {
+    require(std::isfinite(entry.timestamp), "finite timestamp");
+    require(entry.covariance.allFinite(), "finite covariance");
+    require(entry.covariance == entry.covariance.transpose(), "symmetric covariance");
+    require((entry.covariance.diagonal().array() >= 0.0).all(), "non-negative variances");
   }
 }
 
@@ -110,6 +121,7 @@ void parse_config_yaml(std::string_view bytes) {
 const std::vector<ParserTarget>& parser_targets() {
   static const std::vector<ParserTarget> targets = {
       {"tum_trajectory", parse_tum_trajectory},
+      {"pose_covariance", parse_pose_covariances},
       {"tum_list", parse_tum_list},
       {"tum_associations", parse_tum_associations},
       {"tof_frame_list", parse_tof_frame_list},

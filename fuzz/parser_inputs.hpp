@@ -17,7 +17,7 @@ struct ParserTarget {
   void (*parse)(std::string_view bytes);  ///< parses and checks the result
 };
 
-/// Every parser target: tum_trajectory, tum_list, tum_associations, tof_frame_list,
+/// Every parser target: tum_trajectory, pose_covariance, tum_list, tum_associations, tof_frame_list,
 /// sr4000_dat, camera_yaml, config_yaml.
 const std::vector<ParserTarget>& parser_targets();
 
