@@ -1,8 +1,83 @@
 #include "ekfslam/core/random.hpp"
 
+#include <array>
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace ekfslam::core {
+namespace {
+
+/// The Ziggurat of Marsaglia & Tsang (2000) for f(x) = exp(−x²/2), x ≥ 0: 256 layers of equal
+/// area v. Layer 0 is the rectangle [0, r] × [0, f(r)] plus the tail beyond r, sampled as a
+/// rectangle of width x[0] = v / f(r); layer i ≥ 1 is [0, x[i]] × [f(x[i]), f(x[i+1])].
+struct Ziggurat {
+  static constexpr int kLayers = 256;
+  static constexpr double kTailStart = 3.6541528853610088;  // r for 256 layers
+  std::array<double, kLayers + 1> x{};
+  std::array<double, kLayers + 1> f{};  // f(x[i])
+
+  Ziggurat() {
+    const auto density = [](double t) { return std::exp(-0.5 * t * t); };
+    const double r = kTailStart;
+    const double area =
+        r * density(r) + std::sqrt(std::numbers::pi / 2.0) * std::erfc(r / std::sqrt(2.0));
+    x[0] = area / density(r);
+    x[1] = r;
+    for (int i = 1; i + 1 < kLayers; ++i) {
+      x[i + 1] = std::sqrt(-2.0 * std::log(area / x[i] + density(x[i])));
+    }
+    x[kLayers] = 0.0;  // the top layer closes at f = 1 (to 1e-14 with this r)
+    for (int i = 0; i <= kLayers; ++i) {
+      f[i] = density(x[i]);
+    }
+  }
+};
+
+const Ziggurat& ziggurat() {
+  static const Ziggurat table;
+  return table;
+}
+
+/// Uniform in [0, 1) from the top 53 bits of a 64-bit draw.
+double unit_interval(std::uint64_t bits) {
+  return static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/// Marsaglia's tail sampler: x > r from the normal density's tail.
+double normal_tail(std::mt19937_64& engine, double r) {
+  while (true) {
+    const double x = -std::log(1.0 - unit_interval(engine())) / r;
+    const double y = -std::log(1.0 - unit_interval(engine()));
+    if (2.0 * y >= x * x) {
+      return r + x;
+    }
+  }
+}
+
+/// One standard normal draw. The layer (bits 0–7), the sign (bit 8) and the abscissa (bits
+/// 11–63) come from disjoint bits of one draw, so they are independent (Doornik 2005).
+double ziggurat_standard_normal(std::mt19937_64& engine) {
+  const Ziggurat& z = ziggurat();
+  while (true) {
+    const std::uint64_t bits = engine();
+    const auto layer = static_cast<int>(bits & 0xFF);
+    const double sign = (bits & 0x100) != 0 ? -1.0 : 1.0;
+    const double x = unit_interval(bits) * z.x[layer];
+    if (x < z.x[layer + 1]) {
+      return sign * x;  // inside the layer's part that lies wholly under the curve
+    }
+    if (layer == 0) {
+      return sign * normal_tail(engine, Ziggurat::kTailStart);
+    }
+    const double y = z.f[layer] + unit_interval(engine()) * (z.f[layer + 1] - z.f[layer]);
+    if (y < std::exp(-0.5 * x * x)) {
+      return sign * x;  // in the wedge, under the curve
+    }
+  }
+}
+
+}  // namespace
 
 double RandomSource::uniform() {
   return std::uniform_real_distribution<double>(0.0, 1.0)(engine_);
@@ -21,6 +96,10 @@ std::size_t RandomSource::uniform_index(std::size_t n) {
 
 double RandomSource::normal(double mean, double stddev) {
   return std::normal_distribution<double>(mean, stddev)(engine_);
+}
+
+double RandomSource::ziggurat_normal(double mean, double stddev) {
+  return mean + stddev * ziggurat_standard_normal(engine_);
 }
 
 Vec3 RandomSource::normal_vec3(double stddev) {

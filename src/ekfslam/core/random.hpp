@@ -28,8 +28,13 @@ class RandomSource {
   double uniform(double lo, double hi);
   /// Uniform integer in [0, n); n must be > 0.
   std::size_t uniform_index(std::size_t n);
-  /// Gaussian with the given mean and standard deviation.
+  /// Gaussian with the given mean and standard deviation (std::normal_distribution).
   double normal(double mean = 0.0, double stddev = 1.0);
+  /// Gaussian by the Ziggurat method: the same distribution as normal(), another sequence of
+  /// draws, several times cheaper (one engine draw and no logarithm in 99 % of the calls).
+  /// For hot loops such as per-pixel sensor noise; normal() keeps the sequences that fix
+  /// scene geometry and recorded results.
+  double ziggurat_normal(double mean = 0.0, double stddev = 1.0);
   /// Three independent standard-normal draws scaled by stddev.
   Vec3 normal_vec3(double stddev = 1.0);
   /// A new independent source seeded from this one (for sub-tasks that need their own).
