@@ -92,6 +92,7 @@ io::Frame TofCamera::render(const RayScene& scene, const core::Pose& T_world_cam
   cv::Mat amplitude(h, w, CV_32FC1, cv::Scalar(0));
   cv::Mat range(h, w, CV_32FC1, cv::Scalar(0));
   const Mat3 R = T_world_cam.rotation();
+  AlbedoSampler texture;
   for (int v = 0; v < h; ++v) {
     auto* a_row = amplitude.ptr<float>(v);
     auto* r_row = range.ptr<float>(v);
@@ -107,7 +108,7 @@ io::Frame TofCamera::render(const RayScene& scene, const core::Pose& T_world_cam
       }
       const double cos_incidence = std::max(-hit->normal.dot(dir), 0.0);
       const double footprint = hit->distance * pixel_angle_ / std::max(cos_incidence, 0.2);
-      const double rho = albedo(*hit->material, hit->point, hit->normal, footprint);
+      const double rho = texture.albedo(*hit->material, hit->point, hit->normal, footprint);
       a_row[u] = static_cast<float>(c.amplitude_at_1m * rho * cos_incidence /
                                     (hit->distance * hit->distance));
       r_row[u] = static_cast<float>(hit->distance);
