@@ -6,10 +6,12 @@
 //   scene.add(heightfield_mesh(...), Material{0.5, 0.6, seed});
 //   scene.commit();
 //   if (auto hit = scene.intersect(origin, direction, 10.0)) { ... hit->distance ... }
+//   scene.intersect(origin, directions, 10.0, hits);  // many rays from one origin
 
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "ekfslam/core/types.hpp"
@@ -42,6 +44,12 @@ class RayScene {
   /// The nearest hit of the ray origin + t·direction (direction unit), t ∈ (0, max_distance].
   std::optional<RayHit> intersect(const Vec3& origin, const Vec3& direction,
                                   double max_distance) const;
+  /// The nearest hits of rays from one origin, as a camera casts them: hits[k] for
+  /// directions[k] (unit, or zero: no ray, no hit); hits.size() == directions.size().
+  /// Neighbouring directions go through Embree as one packet of 16, which traverses the
+  /// scene once for all of them: several times faster than one by one for coherent rays.
+  void intersect(const Vec3& origin, std::span<const Vec3> directions, double max_distance,
+                 std::span<std::optional<RayHit>> hits) const;
 
   std::size_t triangle_count() const { return triangles_; }
 

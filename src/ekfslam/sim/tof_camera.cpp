@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
@@ -92,20 +93,23 @@ io::Frame TofCamera::render(const RayScene& scene, const core::Pose& T_world_cam
   cv::Mat amplitude(h, w, CV_32FC1, cv::Scalar(0));
   cv::Mat range(h, w, CV_32FC1, cv::Scalar(0));
   const Mat3 R = T_world_cam.rotation();
+  std::vector<Vec3> directions(static_cast<std::size_t>(w));
+  std::vector<std::optional<RayHit>> hits(directions.size());
   AlbedoSampler texture;
   for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const Vec3& ray = rays_cam_[static_cast<std::size_t>(v * w + u)];
+      directions[static_cast<std::size_t>(u)] = ray.isZero() ? Vec3::Zero() : Vec3(R * ray);
+    }
+    scene.intersect(T_world_cam.t, directions, c.max_range_m, hits);
     auto* a_row = amplitude.ptr<float>(v);
     auto* r_row = range.ptr<float>(v);
     for (int u = 0; u < w; ++u) {
-      const Vec3& ray = rays_cam_[static_cast<std::size_t>(v * w + u)];
-      if (ray.isZero()) {
-        continue;
-      }
-      const Vec3 dir = R * ray;
-      const auto hit = scene.intersect(T_world_cam.t, dir, c.max_range_m);
+      const std::optional<RayHit>& hit = hits[static_cast<std::size_t>(u)];
       if (!hit) {
-        continue;  // open sky or beyond the non-ambiguity range: no return
+        continue;  // no ray, open sky or beyond the non-ambiguity range: no return
       }
+      const Vec3& dir = directions[static_cast<std::size_t>(u)];
       const double cos_incidence = std::max(-hit->normal.dot(dir), 0.0);
       const double footprint = hit->distance * pixel_angle_ / std::max(cos_incidence, 0.2);
       const double rho = texture.albedo(*hit->material, hit->point, hit->normal, footprint);
