@@ -137,14 +137,14 @@ io::Frame TofCamera::render(const RayScene& scene, const core::Pose& T_world_cam
       const double a = a_row[u];
       const double sigma_a =
           std::sqrt(c.amplitude_gain * (a + c.background) + c.read_noise * c.read_noise);
-      const double measured = a + rng.normal(0.0, sigma_a);
+      const double measured = a + rng.ziggurat_normal(0.0, sigma_a);
       i_row[u] = static_cast<std::uint16_t>(std::lround(std::clamp(measured, 0.0, 65535.0)));
       if (r_row[u] <= 0.0f || a < c.min_amplitude) {
         r_row[u] = 0.0f;  // dropout: too little light came back
         continue;
       }
       const double sigma_r = c.range_noise_coefficient * std::sqrt(a + c.background) / a;
-      r_row[u] = static_cast<float>(std::max(r_row[u] + rng.normal(0.0, sigma_r), 1e-3));
+      r_row[u] = static_cast<float>(std::max(r_row[u] + rng.ziggurat_normal(0.0, sigma_r), 1e-3));
       c_row[u] = static_cast<float>(std::min(1.0, c.sigma_full_confidence_m / sigma_r));
     }
   }
