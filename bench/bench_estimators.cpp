@@ -18,7 +18,6 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -31,6 +30,7 @@
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/sim/loop_renderer.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -53,9 +53,7 @@ std::optional<Stretch> indoor7_stretch() {
 }
 
 std::optional<Stretch> scenes_stretch() {
-  const char* env = std::getenv("EKFSLAM_DATA_DIR");
-  const std::filesystem::path path =
-      std::filesystem::path(env ? env : EKFSLAM_DEFAULT_DATA_DIR) / "7scenes_1000";
+  const std::filesystem::path path = bench::shared_data() / "7scenes_1000";
   if (!std::filesystem::exists(path)) {
     return std::nullopt;
   }

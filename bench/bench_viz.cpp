@@ -18,7 +18,6 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -30,6 +29,7 @@
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
 #include "ekfslam/viz/overlay.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
@@ -49,9 +49,7 @@ std::vector<io::Frame> wall_frames() {
 }
 
 std::vector<io::Frame> scenes_frames() {
-  const char* env = std::getenv("EKFSLAM_DATA_DIR");
-  const std::filesystem::path path =
-      std::filesystem::path(env ? env : EKFSLAM_DEFAULT_DATA_DIR) / "7scenes_1000";
+  const std::filesystem::path path = bench::shared_data() / "7scenes_1000";
   std::vector<io::Frame> frames;
   if (std::filesystem::exists(path)) {
     const auto dataset = io::open_dataset(path);

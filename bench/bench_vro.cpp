@@ -13,7 +13,6 @@
 #include <opencv2/core/utility.hpp>
 
 #include <array>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 
@@ -21,19 +20,15 @@
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
+#include "shared_data.hpp"
 
 namespace {
 
 using namespace ekfslam;
 
-std::filesystem::path shared_data() {
-  const char* env = std::getenv("EKFSLAM_DATA_DIR");
-  return env ? env : EKFSLAM_DEFAULT_DATA_DIR;
-}
-
 std::optional<std::array<io::Frame, 2>> dataset_pair(const std::string& relative, std::size_t first,
                                                      std::size_t second) {
-  const auto path = shared_data() / relative;
+  const auto path = bench::shared_data() / relative;
   if (!std::filesystem::exists(path)) {
     return std::nullopt;
   }

@@ -54,9 +54,10 @@ TEST(WorldPoseCovariance, AddsTheAnchorsUncertaintyCarriedToThePose) {
     WorldPoseCovariance world;
     world.anchor(anchor, covariance_over_r_q(anchor.q, sigma_anchor));
     const Mat7 P_process = test::random_pose_covariance(rng);
-    const Mat6 actual =
-        core::minimal_pose_covariance(T_world_cam.q, world.of(T_world_cam, P_process)) -
-        core::minimal_pose_covariance(T_world_cam.q, P_process);
+    const Mat7 P_world = world.of(T_world_cam, P_process);
+    EXPECT_EQ(P_world, P_world.transpose());
+    const Mat6 actual = core::minimal_pose_covariance(T_world_cam.q, P_world) -
+                        core::minimal_pose_covariance(T_world_cam.q, P_process);
     EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << "trial " << trial;
   }
 }
@@ -76,6 +77,7 @@ TEST(WorldPoseCovariance, DeadReckoningAddsTheStepsCovarianceSeenFromTheWorld) {
   const Mat6 expected = J * sigma_step * J.transpose();
   const Mat7 P = propagate_pose_covariance(T_world_prev, Mat7::Zero(), step,
                                            covariance_over_r_q(step.q, sigma_step));
+  EXPECT_EQ(P, P.transpose());
   const Mat6 actual = core::minimal_pose_covariance(T_world_cur.q, P);
   EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm());
 }

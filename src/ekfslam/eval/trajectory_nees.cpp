@@ -95,15 +95,14 @@ std::vector<PoseNeesSample> pose_nees_samples(const io::Trajectory& gt, const io
     }
     const Mat6& sigma = covariances[*of_pose[pair.est]].covariance;
     const Vec6 e = core::minimal_pose_error(est[pair.est].T_world_cam, gt[pair.gt].T_world_cam);
-    const auto nees = mahalanobis<6>(e, sigma);
-    if (!nees) {
+    const auto pose = mahalanobis<6>(e, sigma);
+    const auto position = mahalanobis<3>(e.head<3>(), sigma.topLeftCorner<3, 3>());
+    const auto rotation = mahalanobis<3>(e.tail<3>(), sigma.bottomRightCorner<3, 3>());
+    if (!pose || !position || !rotation) {  // blocks of a near-singular Σ can fail alone
       ++not_positive_definite;
       continue;
     }
-    // The blocks of a positive-definite matrix are positive definite.
-    samples.push_back({est[pair.est].timestamp, *nees,
-                       *mahalanobis<3>(e.head<3>(), sigma.topLeftCorner<3, 3>()),
-                       *mahalanobis<3>(e.tail<3>(), sigma.bottomRightCorner<3, 3>())});
+    samples.push_back({est[pair.est].timestamp, *pose, *position, *rotation});
   }
   if (skipped) {
     *skipped = not_positive_definite;

@@ -16,14 +16,16 @@ Mat7 WorldPoseCovariance::of(const core::Pose& T_world_cam, const Mat7& P_proces
   const core::Pose T_anchor_cam = core::compose(core::inverse(T_world_anchor_), T_world_cam);
   Mat7 F;
   filter::propagate_pose(T_world_anchor_, T_anchor_cam, &F, nullptr);
-  return F * anchor_covariance_ * F.transpose() + P_process;
+  const Mat7 P = F * anchor_covariance_ * F.transpose() + P_process;
+  return 0.5 * (P + P.transpose());
 }
 
 Mat7 propagate_pose_covariance(const core::Pose& T_world_prev, const Mat7& P,
                                const core::Pose& T_prev_cur, const Mat7& Q) {
   Mat7 F, G;
   filter::propagate_pose(T_world_prev, T_prev_cur, &F, &G);
-  return F * P * F.transpose() + G * Q * G.transpose();
+  const Mat7 P_next = F * P * F.transpose() + G * Q * G.transpose();
+  return 0.5 * (P_next + P_next.transpose());  // no asymmetry accumulates over a long run
 }
 
 }  // namespace ekfslam::pipeline
