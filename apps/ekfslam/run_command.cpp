@@ -1,5 +1,6 @@
 // `ekfslam run DATASET --method M --out DIR`: runs an estimator over a dataset and writes
-// trajectory.txt, log.jsonl and summary.json; on request also the overlay video or PNGs
+// trajectory.txt, log.jsonl, summary.json (and pose_covariance.txt); on request also the overlay
+// video or PNGs
 // (--video, --frames-png) and the terrain map (--map).
 
 #include <unistd.h>
@@ -196,7 +197,9 @@ int run_run(const RunOptions& opt) {
   if (summary.filter_steps > 0) {
     std::printf("%zu resets, mean map size %.1f features\n", summary.resets, summary.mean_map_size);
   }
-  std::printf("wrote %s/{trajectory.txt, log.jsonl, summary.json}\n", opt.out.c_str());
+  const bool with_covariance = !writer.pose_covariances().empty();
+  std::printf("wrote %s/{trajectory.txt, %slog.jsonl, summary.json}\n", opt.out.c_str(),
+              with_covariance ? "pose_covariance.txt, " : "");
   if (recorder) {
     std::printf("overlay: %zu frames, %.2f ms/frame to draw and write", recorder->frames_written(),
                 recorder->ms_per_frame());
@@ -225,7 +228,9 @@ int run_run(const RunOptions& opt) {
 Subcommand add_run_command(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "Run an estimator over a dataset; write trajectory.txt, log.jsonl, summary.json");
+      "run",
+      "Run an estimator over a dataset; write trajectory.txt, log.jsonl, summary.json "
+      "(and pose_covariance.txt for vro, ekf, ekf-fr)");
   cmd->add_option("dataset", opt->dataset, "Dataset folder (TUM RGB-D, ToF folder or SR4000)")
       ->required();
   cmd->add_option("--method", opt->method, "Estimator")

@@ -126,7 +126,8 @@ TEST(Cli, RunThenEvalOnASimulatedSequence) {
       run("run " + data.string() + " --method vro --seed 1 --out " + out.string());
   ASSERT_EQ(run_result.exit_code, 0) << run_result.output;
   EXPECT_TRUE(contains(run_result.output, "6 frames")) << run_result.output;
-  for (const char* file : {"trajectory.txt", "log.jsonl", "summary.json"}) {
+  EXPECT_TRUE(contains(run_result.output, "pose_covariance.txt")) << run_result.output;
+  for (const char* file : {"trajectory.txt", "pose_covariance.txt", "log.jsonl", "summary.json"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
   const Result eval = run("eval --gt " + (data / "groundtruth.txt").string() + " --est " +
