@@ -77,6 +77,8 @@ void print_metrics(const eval::TrajectoryMetrics& m) {
   print_metric("RPE trans mean:", m.rpe_trans_mean_m_per_s, "%.6f", "m/s", rpe_note);
   print_metric("RPE rot rmse:", m.rpe_rot_rmse_deg_per_s, "%.4f", "deg/s", rpe_note);
   print_metric("RPE rot mean:", m.rpe_rot_mean_deg_per_s, "%.4f", "deg/s", rpe_note);
+  print_metric("RPE rot gain:", m.rpe_rot_gain, "%.4f", "(1 = the true rotation)", rpe_note);
+  print_metric("RPE trans gain:", m.rpe_trans_gain, "%.4f", "(1 = the true translation)", rpe_note);
   print_metric("endpoint error:", m.endpoint_error_m, "%.6f", "m",
                " (estimate started at the ground-truth pose)");
   print_metric("path length:", m.path_length_m, "%.4f", "m", " (ground truth)");

@@ -70,6 +70,29 @@ TEST(Rpe, KnownRotationalDrift) {
   EXPECT_NEAR(rpe.trans_m_per_s.rmse, 0.0, 1e-12);
 }
 
+TEST(Rpe, GainsMeasureHowMuchOfTheTrueMotionTheEstimateSees) {
+  // Straight at 1 m/s without turning: the estimate covers 0.9 m per true metre.
+  io::Trajectory gt = constant_motion(kHalfSeconds, 1.0, 0.0);
+  io::Trajectory est = constant_motion(kHalfSeconds, 0.9, 0.0);
+  RpeResult rpe = compute_rpe(gt, est, associate(gt, est));
+  EXPECT_NEAR(rpe.trans_gain, 0.9, 1e-12);
+  EXPECT_TRUE(std::isnan(rpe.rot_gain));  // no true rotation to compare with
+
+  // Turning in place at 20 deg/s, the estimate at 16 deg/s: rotation gain 0.8.
+  gt = constant_motion(kHalfSeconds, 0.0, deg(20));
+  est = constant_motion(kHalfSeconds, 0.0, deg(16));
+  rpe = compute_rpe(gt, est, associate(gt, est));
+  EXPECT_NEAR(rpe.rot_gain, 0.8, 1e-9);
+  EXPECT_TRUE(std::isnan(rpe.trans_gain));
+
+  // The true motion itself: gains 1; a rigid move of the estimate changes nothing.
+  gt = constant_motion(kHalfSeconds, 1.0, deg(20));
+  est = test::transformed(make_pose({3, 2, 1}, {0.3, -0.2, 1.0}), gt);
+  rpe = compute_rpe(gt, est, associate(gt, est));
+  EXPECT_NEAR(rpe.rot_gain, 1.0, 1e-9);
+  EXPECT_NEAR(rpe.trans_gain, 1.0, 1e-9);
+}
+
 TEST(Rpe, MixedErrorsGiveTheirRmseAndMean) {
   // Steps of 1 s; the estimate's step from 1 s to 2 s is 0.3 m too long, the others exact:
   // translational errors 0, 0.3, 0 m/s → mean 0.1, rmse √(0.09/3).

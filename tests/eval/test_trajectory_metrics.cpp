@@ -87,9 +87,9 @@ TEST(MetricsJson, HoldsEveryKeyAndNullForUndefinedValues) {
   const nlohmann::json j = to_json(evaluate_trajectory(gt, gt));
   for (const char* key :
        {"ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m", "rpe_trans_rmse_m_per_s",
-        "rpe_trans_mean_m_per_s", "rpe_rot_rmse_deg_per_s", "rpe_rot_mean_deg_per_s", "epen_pct",
-        "endpoint_error_m", "path_length_m", "pairs", "rpe_pairs", "ate_alignment",
-        "epen_length_source", "loop_epen_pct"}) {
+        "rpe_trans_mean_m_per_s", "rpe_rot_rmse_deg_per_s", "rpe_rot_mean_deg_per_s",
+        "rpe_rot_gain", "rpe_trans_gain", "epen_pct", "endpoint_error_m", "path_length_m", "pairs",
+        "rpe_pairs", "ate_alignment", "epen_length_source", "loop_epen_pct"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["pairs"], 4);

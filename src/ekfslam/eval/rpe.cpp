@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <string>
@@ -49,6 +50,7 @@ RpeResult compute_rpe(const io::Trajectory& gt, const io::Trajectory& est,
   RpeResult result;
   std::vector<double> trans;
   std::vector<double> rot;
+  double rot_dot = 0.0, rot_true = 0.0, trans_dot = 0.0, trans_true = 0.0;
   for (std::size_t i = 0; i < order.size(); ++i) {
     const double target = stamps[i] + options.delta_s;
     const auto upper = std::lower_bound(stamps.begin(), stamps.end(), target);
@@ -72,12 +74,20 @@ RpeResult compute_rpe(const io::Trajectory& gt, const io::Trajectory& est,
     segment.dt_s = dt;
     segment.trans_m_per_s = E.t.norm() / dt;
     segment.rot_deg_per_s = core::rotation_vector(E.q).norm() * 180.0 / std::numbers::pi / dt;
+    const Vec3 true_rotation = core::rotation_vector(gt_motion.q);
+    rot_dot += core::rotation_vector(est_motion.q).dot(true_rotation);
+    rot_true += true_rotation.squaredNorm();
+    trans_dot += est_motion.t.dot(gt_motion.t);
+    trans_true += gt_motion.t.squaredNorm();
     trans.push_back(segment.trans_m_per_s);
     rot.push_back(segment.rot_deg_per_s);
     result.segments.push_back(segment);
   }
   result.trans_m_per_s = summarize(trans);
   result.rot_deg_per_s = summarize(rot);
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  result.rot_gain = rot_true > 0.0 ? rot_dot / rot_true : kNaN;
+  result.trans_gain = trans_true > 0.0 ? trans_dot / trans_true : kNaN;
   return result;
 }
 

@@ -30,6 +30,14 @@ struct RpeResult {
   std::vector<RpeSegment> segments;  ///< in time order of `from`
   ErrorStats trans_m_per_s;          ///< of the translational errors [m/s]
   ErrorStats rot_deg_per_s;          ///< of the rotational errors [deg/s]
+  /// How much of the true motion the estimate sees, over the segments: the least-squares
+  /// gain g of the estimated relative motions onto the true ones, g = Σ e·t / Σ t·t with
+  /// t, e the true and estimated rotation vectors (rot_gain) or translations (trans_gain)
+  /// of Q_i⁻¹ Q_j and P_i⁻¹ P_j. 1 = as much motion as the truth; a systematic 0.9 is a scale
+  /// error (a wrong focal length or depth scale, an odometry that stops short) rather than
+  /// noise. NaN with no segment or no true motion.
+  double rot_gain = 0.0;
+  double trans_gain = 0.0;
 };
 
 /// For every associated pair i (in time order of the estimate's stamps), the pair j whose

@@ -58,6 +58,8 @@ TrajectoryMetrics evaluate_trajectory(const io::Trajectory& gt, const io::Trajec
   m.rpe_trans_mean_m_per_s = rpe.trans_m_per_s.mean;
   m.rpe_rot_rmse_deg_per_s = rpe.rot_deg_per_s.rmse;
   m.rpe_rot_mean_deg_per_s = rpe.rot_deg_per_s.mean;
+  m.rpe_rot_gain = rpe.rot_gain;
+  m.rpe_trans_gain = rpe.trans_gain;
 
   const EndpointError endpoint = compute_endpoint_error(gt, est, pairs);
   m.endpoint_error_m = endpoint.error_m;
@@ -106,6 +108,8 @@ nlohmann::json to_json(const TrajectoryMetrics& m) {
       {"rpe_trans_mean_m_per_s", number(m.rpe_trans_mean_m_per_s)},
       {"rpe_rot_rmse_deg_per_s", number(m.rpe_rot_rmse_deg_per_s)},
       {"rpe_rot_mean_deg_per_s", number(m.rpe_rot_mean_deg_per_s)},
+      {"rpe_rot_gain", number(m.rpe_rot_gain)},
+      {"rpe_trans_gain", number(m.rpe_trans_gain)},
       {"endpoint_error_m", number(m.endpoint_error_m)},
       {"path_length_m", number(m.path_length_m)},
       {"epen_pct", number(m.epen_pct)},

@@ -40,6 +40,8 @@ struct TrajectoryMetrics {
   double rpe_trans_mean_m_per_s = 0.0;
   double rpe_rot_rmse_deg_per_s = 0.0;
   double rpe_rot_mean_deg_per_s = 0.0;
+  double rpe_rot_gain = 0.0;    ///< RpeResult::rot_gain (1 = the true amount of rotation)
+  double rpe_trans_gain = 0.0;  ///< RpeResult::trans_gain
 
   // Endpoint error after starting at the ground-truth pose; length from the ground truth.
   double endpoint_error_m = 0.0;
