@@ -149,6 +149,12 @@ TEST(FeatureExtractor, InvalidConfigurationNamesTheField) {
   c = {};
   c.sift_edge_threshold = 0.0;
   EXPECT_NE(config_error(c).find("sift_edge_threshold"), std::string::npos);
+  c = {};
+  c.depth_edge_radius_px = -1;
+  EXPECT_NE(config_error(c).find("depth_edge_radius_px"), std::string::npos);
+  c = {};
+  c.depth_edge_sigmas = 0.0;
+  EXPECT_NE(config_error(c).find("depth_edge_sigmas"), std::string::npos);
   EXPECT_EQ(config_error(FeatureConfig{}), "");
 }
 
@@ -228,7 +234,9 @@ TEST(FeatureExtractor, TheMaskKeepsTheDetectorOffUnusablePixels) {
 }
 
 TEST(FeatureExtractor, DropsKeypointsWithInvalidRangeAndCountsThem) {
-  const FeatureExtractor extractor(unmasked());  // the drop logic after detection
+  FeatureConfig config = unmasked();  // the drop logic after detection
+  config.depth_edge_radius_px = 0;    // the invalid pixels' neighbours are kept
+  const FeatureExtractor extractor(config);
   const cv::Mat image = blob_texture(kSeed);
   const FrameFeatures all = extractor.extract(plane_frame(image));
 
@@ -246,6 +254,35 @@ TEST(FeatureExtractor, DropsKeypointsWithInvalidRangeAndCountsThem) {
   EXPECT_EQ(f.keypoints.size(), all.keypoints.size() - expected);
   EXPECT_EQ(f.descriptors.size(), f.keypoints.size());
   EXPECT_EQ(count_if_pixel(f, invalid), 0u);
+}
+
+TEST(FeatureExtractor, DropsKeypointsOnADepthStepAndCountsThem) {
+  // The plane steps from 2 m to 3 m at column 160: a keypoint whose rounded pixel is within
+  // depth_edge_radius_px (2) of the step is dropped, every other one kept with its range.
+  FeatureConfig on;
+  on.depth_edge_radius_px = 2;
+  on.depth_edge_sigmas = 3.0;
+  const cv::Mat image = blob_texture(kSeed);
+  io::Frame frame = plane_frame(image);
+  frame.range.setTo(cv::Scalar(2.0));
+  frame.range.colRange(160, frame.range.cols).setTo(cv::Scalar(3.0));
+  const FrameFeatures all = FeatureExtractor(FeatureConfig{}).extract(frame);  // off
+  const auto near_step = [](int u, int) { return u >= 158 && u <= 161; };
+  const std::size_t expected = count_if_pixel(all, near_step);
+  ASSERT_GT(expected, 0u);
+  EXPECT_EQ(all.dropped_depth_edge, 0u);
+
+  const FrameFeatures f = FeatureExtractor(on).extract(frame);
+  EXPECT_EQ(f.detected, all.detected);
+  EXPECT_EQ(f.dropped_depth_edge, expected);
+  EXPECT_EQ(f.keypoints.size(), all.keypoints.size() - expected);
+  EXPECT_EQ(f.descriptors.size(), f.keypoints.size());
+  EXPECT_EQ(count_if_pixel(f, near_step), 0u);
+
+  // A step within the range noise (3 σ at 2 m = 3 · (1 cm + 0.5 % · 2 m) = 6 cm) is surface
+  // texture, not an edge.
+  frame.range.colRange(160, frame.range.cols).setTo(cv::Scalar(2.05));
+  EXPECT_EQ(FeatureExtractor(on).extract(frame).dropped_depth_edge, 0u);
 }
 
 TEST(FeatureExtractor, DropsKeypointsBelowTheConfidenceRatio) {
@@ -373,7 +410,8 @@ TEST(FeatureExtractorRealData, Sr4000FrameGivesKeypoints) {
   ASSERT_FALSE(frame.points.empty());
   const FrameFeatures f = FeatureExtractor(FeatureConfig{}).extract(frame);
   EXPECT_GT(f.keypoints.size(), 30u);
-  EXPECT_EQ(f.detected, f.keypoints.size() + f.dropped_invalid_range + f.dropped_low_confidence);
+  EXPECT_EQ(f.detected, f.keypoints.size() + f.dropped_invalid_range + f.dropped_low_confidence +
+                            f.dropped_depth_edge);
   for (const Keypoint& kp : f.keypoints) {
     EXPECT_GT(kp.p_cam.z(), 0.1);
     EXPECT_LT(kp.p_cam.z(), 10.0);

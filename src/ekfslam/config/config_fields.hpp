@@ -48,6 +48,8 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("intensity_high_percentile", f.intensity.high_percentile, 0.0, 100.0);
     v.number("intensity_gamma", f.intensity.gamma, 1e-3, 100.0);
     v.integer("detection_max_width", f.detection_max_width, 0, 100000);
+    v.integer("depth_edge_radius_px", f.depth_edge_radius_px, 0, 100);
+    v.number("depth_edge_sigmas", f.depth_edge_sigmas, 1e-6, 1000.0);
   });
 
   camera::PointNoiseConfig& n = c.method.vro.features.point_noise;

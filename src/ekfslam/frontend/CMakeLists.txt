@@ -7,6 +7,6 @@ ekfslam_add_module(feature_types
 ekfslam_add_module(frontend
   SOURCES feature_extractor.cpp descriptor_matching.cpp rigid_ransac.cpp
           bootstrap_covariance.cpp visual_range_odometry.cpp anisotropic_fit.cpp
-          usable_pixels.cpp
+          usable_pixels.cpp depth_edge.cpp
   DEPS ekfslam::feature_types ekfslam::io ekfslam::camera ekfslam::core
        opencv_core opencv_imgproc opencv_features2d)

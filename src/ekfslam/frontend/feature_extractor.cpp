@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/frontend/depth_edge.hpp"
 #include "ekfslam/frontend/usable_pixels.hpp"
 
 namespace ekfslam::frontend {
@@ -50,6 +51,10 @@ void validate(const FeatureConfig& c) {
                  "FeatureConfig.sift_edge_threshold", "finite and > 0", c.sift_edge_threshold);
   require_config(c.sift_octave_layers >= 1, "FeatureConfig.sift_octave_layers", ">= 1",
                  c.sift_octave_layers);
+  require_config(c.depth_edge_radius_px >= 0, "FeatureConfig.depth_edge_radius_px",
+                 ">= 0 (0 = off)", c.depth_edge_radius_px);
+  require_config(std::isfinite(c.depth_edge_sigmas) && c.depth_edge_sigmas > 0.0,
+                 "FeatureConfig.depth_edge_sigmas", "finite and > 0", c.depth_edge_sigmas);
   require_config(c.detection_max_width >= 0, "FeatureConfig.detection_max_width",
                  ">= 0 (0 = never)", c.detection_max_width);
   validate(c.intensity);
@@ -230,6 +235,13 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
     }
     if (has_confidence && !(frame.confidence.at<float>(v, u) >= threshold)) {
       ++out.dropped_low_confidence;  // SPEC §2.2; NaN confidence counts as low
+      continue;
+    }
+    if (config_.depth_edge_radius_px > 0 &&
+        on_depth_edge(
+            frame.range, u, v, config_.depth_edge_radius_px,
+            config_.depth_edge_sigmas * camera::range_sigma_m(range, config_.point_noise))) {
+      ++out.dropped_depth_edge;
       continue;
     }
 

@@ -42,6 +42,12 @@ struct FeatureConfig {
   /// only what the mask could not exclude: sensor points that are invalid, back-projection
   /// failures, keypoints whose rounded pixel lies on a masked border).
   bool mask_unusable_pixels = true;
+  /// [extension] Drop keypoints on a depth discontinuity (depth_edge.hpp): a pixel within
+  /// this radius has no valid range or a range that differs from the keypoint's by more than
+  /// depth_edge_sigmas · σ_range (point_noise). 0 = keep them (the paper, and the default:
+  /// radius 1 and 2 were neutral on the simulated loops and on 7-Scenes, docs/real_data.md).
+  int depth_edge_radius_px = 0;
+  double depth_edge_sigmas = 6.0;
   /// Noise of a keypoint's 3-D point (its p_cam_covariance).
   camera::PointNoiseConfig point_noise;
 };

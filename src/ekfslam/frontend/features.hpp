@@ -75,6 +75,7 @@ struct FrameFeatures {
   std::size_t detected = 0;                ///< keypoints the detector returned
   std::size_t dropped_invalid_range = 0;   ///< no valid 3-D point under the keypoint
   std::size_t dropped_low_confidence = 0;  ///< confidence below the threshold (SPEC §2.2)
+  std::size_t dropped_depth_edge = 0;      ///< on a depth discontinuity (depth_edge.hpp)
 };
 
 /// Index pairs (previous, current) of matched keypoints.
