@@ -33,36 +33,42 @@ double cell_noise(double x, double y, std::uint64_t seed);
 
 /// albedo() for the pixels of a frame: remembers, per octave, the lattice cells it hashed
 /// last. Neighbouring pixels mostly fall in the same cells, so a frame hashes each cell about
-/// once instead of once per pixel. Gives exactly albedo()'s values.
+/// once instead of once per pixel. The octaves are evaluated side by side, two to an SSE2
+/// register, and the mosaics' nine distances without branches. Gives exactly albedo()'s
+/// values.
 class AlbedoSampler {
  public:
   static constexpr std::size_t kSmoothOctaveCount = 6;  ///< value-noise octaves, 1 m … 3 cm
   static constexpr std::size_t kCellOctaveCount = 3;    ///< mosaic octaves, 20 … 3.5 cm
+  /// The 9 jittered points of a mosaic neighbourhood, padded to whole registers.
+  static constexpr std::size_t kNeighbourSlots = 10;
 
   double albedo(const Material& material, const Vec3& p, const Vec3& n, double footprint);
 
-  /// The lattice values at the corners of the unit square [i, i+1] × [j, j+1].
-  struct LatticeSquare {
-    std::int64_t i = 0, j = 0;
-    std::uint64_t seed = 0;
-    std::array<double, 4> corner{};  ///< at (i, j), (i+1, j), (i, j+1), (i+1, j+1)
-  };
-  /// The jittered points of the 3×3 cells around cell (i, j), and their mosaic values.
-  struct CellNeighbourhood {
-    std::int64_t i = 0, j = 0;
-    std::uint64_t seed = 0;
-    std::array<double, 9> x{}, y{}, value{};
+  /// What was hashed last, per octave, as structures of arrays (one octave per SIMD lane).
+  /// Cells are kept as the doubles ⌊x⌋, ⌊y⌋; NaN: nothing hashed (so after the first
+  /// octave_seeds() call, which sets them so).
+  struct Cache {
+    /// Value noise: octave k's unit square [i, i+1] × [j, j+1] and its corner values at
+    /// (i, j), (i+1, j), (i, j+1), (i+1, j+1).
+    alignas(16) std::array<double, kSmoothOctaveCount> i, j, a, b, c, d;
+    /// Mosaics: octave k's centre cell, and the jittered points of the 3×3 cells around it
+    /// with their values (slot 9 a far-away dummy point).
+    std::array<double, kCellOctaveCount> ci, cj;
+    alignas(16) std::array<std::array<double, kNeighbourSlots>, kCellOctaveCount> x, y, value;
   };
 
  private:
   using OctaveSeeds = std::array<std::uint64_t, kSmoothOctaveCount + kCellOctaveCount>;
-  /// The seed of every octave of the material with seed `material_seed`.
+  /// The seed of every octave of the material with seed `material_seed`; when it changes,
+  /// forgets the cells hashed for the previous material.
   const OctaveSeeds& octave_seeds(std::uint64_t material_seed);
+
+  void forget_cells();
 
   std::optional<std::uint64_t> material_seed_;
   OctaveSeeds octave_seeds_{};
-  std::array<std::optional<LatticeSquare>, kSmoothOctaveCount> squares_;
-  std::array<std::optional<CellNeighbourhood>, kCellOctaveCount> neighbourhoods_;
+  Cache cache_{};
 };
 
 }  // namespace ekfslam::sim
