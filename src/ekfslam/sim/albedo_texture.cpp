@@ -255,8 +255,8 @@ void AlbedoSampler::forget_cells() {
   cache_.cj.fill(kNothing);
 }
 
-double AlbedoSampler::albedo(const Material& material, const Vec3& p, const Vec3& n,
-                             double footprint) {
+double AlbedoSampler::octave_sum(const Material& material, const Vec3& p, const Vec3& n,
+                                 double footprint) {
   const auto [s, t] = triplanar_coordinates(p, n);
   const auto& seeds = octave_seeds(material.seed);
   const double inverse_footprint = 1.0 / std::max(footprint, 1e-6);
@@ -307,6 +307,10 @@ double AlbedoSampler::albedo(const Material& material, const Vec3& p, const Vec3
   for (std::size_t k = 0; k < kSmoothOctaveCount + kCellOctaveCount; ++k) {
     sum += terms[k];  // + 0 for the invisible octaves: changes no sum
   }
+  return sum;
+}
+
+double AlbedoSampler::albedo_of_octave_sum(const Material& material, double sum) {
   // sum/total is within ±0.5 and mostly within ±0.15: stretch it to the material's contrast.
   const double texture = tanh_from_exp(4.0 * sum / total_weight());
   return std::clamp(material.albedo * (1.0 + material.contrast * texture), 0.02, 1.0);

@@ -43,7 +43,14 @@ class AlbedoSampler {
   /// The 9 jittered points of a mosaic neighbourhood, padded to whole registers.
   static constexpr std::size_t kNeighbourSlots = 10;
 
-  double albedo(const Material& material, const Vec3& p, const Vec3& n, double footprint);
+  double albedo(const Material& material, const Vec3& p, const Vec3& n, double footprint) {
+    return albedo_of_octave_sum(material, octave_sum(material, p, n, footprint));
+  }
+  /// albedo() in its two steps, for loops over pixels that finish them in a loop of their own
+  /// (whose exp and divisions then overlap from pixel to pixel): the octaves' weighted sum,
+  /// and the albedo it gives.
+  double octave_sum(const Material& material, const Vec3& p, const Vec3& n, double footprint);
+  static double albedo_of_octave_sum(const Material& material, double sum);
 
   /// What was hashed last, per octave, as structures of arrays (one octave per SIMD lane).
   /// Cells are kept as the doubles ⌊x⌋, ⌊y⌋; NaN: nothing hashed (so after the first

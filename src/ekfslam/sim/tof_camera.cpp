@@ -95,6 +95,7 @@ io::Frame TofCamera::render(const RayScene& scene, const core::Pose& T_world_cam
   const Mat3 R = T_world_cam.rotation();
   std::vector<Vec3> directions(static_cast<std::size_t>(w));
   std::vector<std::optional<RayHit>> hits(directions.size());
+  std::vector<double> cos_incidences(directions.size()), octave_sums(directions.size());
   AlbedoSampler texture;
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
@@ -112,9 +113,22 @@ io::Frame TofCamera::render(const RayScene& scene, const core::Pose& T_world_cam
       const Vec3& dir = directions[static_cast<std::size_t>(u)];
       const double cos_incidence = std::max(-hit->normal.dot(dir), 0.0);
       const double footprint = hit->distance * pixel_angle_ / std::max(cos_incidence, 0.2);
-      const double rho = texture.albedo(*hit->material, hit->point, hit->normal, footprint);
-      a_row[u] = static_cast<float>(c.amplitude_at_1m * rho * cos_incidence /
-                                    (hit->distance * hit->distance));
+      cos_incidences[static_cast<std::size_t>(u)] = cos_incidence;
+      octave_sums[static_cast<std::size_t>(u)] =
+          texture.octave_sum(*hit->material, hit->point, hit->normal, footprint);
+    }
+    // The albedo's second step in a loop of its own: its exp and divisions overlap between
+    // pixels instead of stalling each pixel's texture.
+    for (int u = 0; u < w; ++u) {
+      const std::optional<RayHit>& hit = hits[static_cast<std::size_t>(u)];
+      if (!hit) {
+        continue;
+      }
+      const double rho = AlbedoSampler::albedo_of_octave_sum(
+          *hit->material, octave_sums[static_cast<std::size_t>(u)]);
+      a_row[u] =
+          static_cast<float>(c.amplitude_at_1m * rho * cos_incidences[static_cast<std::size_t>(u)] /
+                             (hit->distance * hit->distance));
       r_row[u] = static_cast<float>(hit->distance);
     }
   }
