@@ -70,6 +70,20 @@ TEST(ZigguratNormal, SameSeedSameSequenceOtherSeedOtherSequence) {
   }
 }
 
+TEST(ZigguratNormal, ABatchIsTheDrawsOfSingleCalls) {
+  // Batches of several sizes (the tail and wedge draws take extra engine draws), then single
+  // draws again: the same numbers as single calls all along, so the engine ends in step.
+  RandomSource single(44), batched(44);
+  for (const std::size_t size : {0UL, 1UL, 7UL, 352UL, 5000UL}) {
+    std::vector<double> batch(size);
+    batched.ziggurat_normals(batch);
+    for (const double x : batch) {
+      ASSERT_EQ(x, single.ziggurat_normal());
+    }
+    EXPECT_EQ(batched.ziggurat_normal(), single.ziggurat_normal());
+  }
+}
+
 TEST(ZigguratNormal, MomentsAreTheStandardNormals) {
   RandomSource rng(11);
   constexpr int n = 1000000;

@@ -1,6 +1,7 @@
 #include "ekfslam/core/random.hpp"
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -55,12 +56,12 @@ double normal_tail(std::mt19937_64& engine, double r) {
   }
 }
 
-/// One standard normal draw. The layer (bits 0–7), the sign (bit 8) and the abscissa (bits
-/// 11–63) come from disjoint bits of one draw, so they are independent (Doornik 2005).
-double ziggurat_standard_normal(std::mt19937_64& engine) {
+/// The rest of a standard normal draw whose first engine draw `bits` fell outside the layer's
+/// part wholly under the curve (about 1 % of them): the tail, the wedge, or a new try (whose
+/// draw may fall anywhere again; the first one repeats the inline test, to no other effect).
+[[gnu::noinline]] double ziggurat_slow_path(std::mt19937_64& engine, std::uint64_t bits) {
   const Ziggurat& z = ziggurat();
   while (true) {
-    const std::uint64_t bits = engine();
     const auto layer = static_cast<int>(bits & 0xFF);
     const double sign = (bits & 0x100) != 0 ? -1.0 : 1.0;
     const double x = unit_interval(bits) * z.x[layer];
@@ -74,7 +75,23 @@ double ziggurat_standard_normal(std::mt19937_64& engine) {
     if (y < std::exp(-0.5 * x * x)) {
       return sign * x;  // in the wedge, under the curve
     }
+    bits = engine();
   }
+}
+
+/// One standard normal draw. The layer (bits 0–7), the sign (bit 8) and the abscissa (bits
+/// 11–63) come from disjoint bits of one draw, so they are independent (Doornik 2005). The
+/// common case inline, the rest in ziggurat_slow_path().
+inline double ziggurat_standard_normal(const Ziggurat& z, std::mt19937_64& engine) {
+  const std::uint64_t bits = engine();
+  const auto layer = static_cast<int>(bits & 0xFF);
+  const double x = unit_interval(bits) * z.x[layer];
+  if (x < z.x[layer + 1]) [[likely]] {
+    // Inside the layer's part wholly under the curve. The sign bit flipped by bit 8 without a
+    // branch (which would mispredict every other draw): −x exactly where it is set.
+    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) ^ ((bits & 0x100) << 55));
+  }
+  return ziggurat_slow_path(engine, bits);
 }
 
 }  // namespace
@@ -99,7 +116,14 @@ double RandomSource::normal(double mean, double stddev) {
 }
 
 double RandomSource::ziggurat_normal(double mean, double stddev) {
-  return mean + stddev * ziggurat_standard_normal(engine_);
+  return mean + stddev * ziggurat_standard_normal(ziggurat(), engine_);
+}
+
+void RandomSource::ziggurat_normals(std::span<double> out) {
+  const Ziggurat& z = ziggurat();
+  for (double& x : out) {
+    x = ziggurat_standard_normal(z, engine_);
+  }
 }
 
 Vec3 RandomSource::normal_vec3(double stddev) {

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <random>
+#include <span>
 
 #include "ekfslam/core/types.hpp"
 
@@ -35,6 +36,9 @@ class RandomSource {
   /// For hot loops such as per-pixel sensor noise; normal() keeps the sequences that fix
   /// scene geometry and recorded results.
   double ziggurat_normal(double mean = 0.0, double stddev = 1.0);
+  /// Fills `out` with standard-normal draws: exactly those of out.size() ziggurat_normal()
+  /// calls in a row, leaving the engine where they leave it, without a call per draw.
+  void ziggurat_normals(std::span<double> out);
   /// Three independent standard-normal draws scaled by stddev.
   Vec3 normal_vec3(double stddev = 1.0);
   /// A new independent source seeded from this one (for sub-tasks that need their own).
