@@ -6,6 +6,7 @@
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+#include <span>
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
@@ -84,6 +85,13 @@ void add_mixed_pixels(cv::Mat& range, double jump, double probability, core::Ran
   }
 }
 
+/// std::lround for x in [0, 65535], inline (std::lround is a library call): halves away from
+/// zero. x − ⌊x⌋ is exact.
+std::uint16_t round_to_uint16(double x) {
+  const auto whole = static_cast<std::uint16_t>(x);
+  return static_cast<std::uint16_t>(whole + (x - whole >= 0.5 ? 1 : 0));
+}
+
 }  // namespace
 
 io::Frame TofCamera::render(const RayScene& scene, const core::Pose& T_world_cam, double timestamp,
@@ -142,23 +150,35 @@ io::Frame TofCamera::render(const RayScene& scene, const core::Pose& T_world_cam
   frame.range_type = camera::RangeType::radial;
   frame.intensity = cv::Mat(h, w, CV_16UC1, cv::Scalar(0));
   frame.confidence = cv::Mat(h, w, CV_32FC1, cv::Scalar(0));
+  // A row's standard-normal draws in one batch, in the order the pixels take them: one for
+  // every pixel's amplitude, then one for its range if it keeps one.
+  std::vector<double> normals(2 * static_cast<std::size_t>(w));
   for (int v = 0; v < h; ++v) {
     const auto* a_row = amplitude.ptr<float>(v);
     auto* r_row = range.ptr<float>(v);
     auto* i_row = frame.intensity.ptr<std::uint16_t>(v);
     auto* c_row = frame.confidence.ptr<float>(v);
+    const auto drops_out = [&](int u) {  // too little light came back
+      return r_row[u] <= 0.0f || static_cast<double>(a_row[u]) < c.min_amplitude;
+    };
+    std::size_t draws = 0;
+    for (int u = 0; u < w; ++u) {
+      draws += drops_out(u) ? 1 : 2;
+    }
+    rng.ziggurat_normals(std::span(normals).first(draws));
+    const double* z = normals.data();
     for (int u = 0; u < w; ++u) {
       const double a = a_row[u];
       const double sigma_a =
           std::sqrt(c.amplitude_gain * (a + c.background) + c.read_noise * c.read_noise);
-      const double measured = a + rng.ziggurat_normal(0.0, sigma_a);
-      i_row[u] = static_cast<std::uint16_t>(std::lround(std::clamp(measured, 0.0, 65535.0)));
-      if (r_row[u] <= 0.0f || a < c.min_amplitude) {
-        r_row[u] = 0.0f;  // dropout: too little light came back
+      const double measured = a + sigma_a * *z++;
+      i_row[u] = round_to_uint16(std::clamp(measured, 0.0, 65535.0));
+      if (drops_out(u)) {
+        r_row[u] = 0.0f;
         continue;
       }
       const double sigma_r = c.range_noise_coefficient * std::sqrt(a + c.background) / a;
-      r_row[u] = static_cast<float>(std::max(r_row[u] + rng.ziggurat_normal(0.0, sigma_r), 1e-3));
+      r_row[u] = static_cast<float>(std::max(r_row[u] + sigma_r * *z++, 1e-3));
       c_row[u] = static_cast<float>(std::min(1.0, c.sigma_full_confidence_m / sigma_r));
     }
   }
