@@ -190,10 +190,10 @@ int run_run(const RunOptions& opt) {
   writer.finish(summary, extra);
 
   std::printf(
-      "%s: %zu frames (%zu processed, %zu unreadable), %zu VRO failures, %.2f ms/frame "
-      "(%.1f frames/s)\n",
+      "%s: %zu frames (%zu processed, %zu unreadable), %zu VRO failures, %zu repeated "
+      "frames, %.2f ms/frame (%.1f frames/s)\n",
       summary.method.c_str(), summary.frames, summary.steps, summary.frame_errors,
-      summary.vro_failures, summary.ms_per_frame, summary.fps);
+      summary.vro_failures, summary.repeated_frames, summary.ms_per_frame, summary.fps);
   if (summary.filter_steps > 0) {
     std::printf("%zu resets, mean map size %.1f features\n", summary.resets, summary.mean_map_size);
   }

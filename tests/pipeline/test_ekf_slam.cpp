@@ -219,6 +219,15 @@ TEST_F(EkfOnWall, ARepeatedFrameHoldsThePoseAndResetsNothing) {
     }
     EXPECT_LT(final_error(s), 0.05) << method;
   }
+  // The run's summary counts it as a repeated frame, not as an odometry failure.
+  for (const std::string method : {"vro", "ekf-fr"}) {
+    const auto dataset = io::open_dataset(repeated_dir);
+    const auto estimator = make_estimator(method, {}, initial_pose(*dataset, 0, {}), 0);
+    Steps steps;
+    const RunSummary summary = run_sequence(*dataset, *estimator, {}, steps);
+    EXPECT_EQ(summary.repeated_frames, 1u) << method;
+    EXPECT_EQ(summary.vro_failures, 0u) << method;
+  }
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The values of one metric over a row's successful runs.
 struct Samples {
-  std::vector<double> ate, rpe_t, rpe_r, epen, gap, nees, resets, failures, ms, cpu_ms, fps;
+  std::vector<double> ate, rpe_t, rpe_r, epen, gap, nees, resets, failures, repeated, ms, cpu_ms,
+      fps;
 
   void add(const JobResult& r, const Sequence& sequence) {
     const auto& m = r.metrics;
@@ -23,6 +24,7 @@ struct Samples {
     nees.push_back(r.nees ? r.nees->pose.median : kNaN);
     resets.push_back(r.summary.filter_steps > 0 ? static_cast<double>(r.summary.resets) : kNaN);
     failures.push_back(static_cast<double>(r.summary.vro_failures));
+    repeated.push_back(static_cast<double>(r.summary.repeated_frames));
     ms.push_back(r.summary.ms_per_frame);
     cpu_ms.push_back(r.summary.cpu_ms_per_frame);
     fps.push_back(r.summary.fps);
@@ -94,6 +96,7 @@ std::vector<MethodRow> aggregate(const std::vector<Sequence>& sequences,
     row.nees_median = statistic(s.nees);
     row.resets = statistic(s.resets);
     row.failures = statistic(s.failures);
+    row.repeated_frames = statistic(s.repeated);
     row.ms_per_frame = statistic(s.ms);
     row.cpu_ms_per_frame = statistic(s.cpu_ms);
     row.fps = statistic(s.fps);

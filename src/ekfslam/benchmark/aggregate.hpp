@@ -39,6 +39,7 @@ struct MethodRow {
   Statistic nees_median;       ///< median pose NEES of a run (6 dof), where it has covariances
   Statistic resets;            ///< EKF methods only
   Statistic failures;          ///< steps whose VRO / baseline odometry failed
+  Statistic repeated_frames;   ///< steps whose frame repeated the previous one exactly
   Statistic ms_per_frame;      ///< wall time of Estimator::process
   Statistic cpu_ms_per_frame;  ///< its thread CPU time (not inflated by a busy machine)
   Statistic fps;               ///< 1000 / ms_per_frame

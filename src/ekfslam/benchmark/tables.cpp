@@ -70,6 +70,7 @@ const std::vector<Column>& metric_columns() {
       {"NEES median", "nees_median", &MethodRow::nees_median, 1},
       {"resets", "resets", &MethodRow::resets, 1},
       {"failures", "failures", &MethodRow::failures, 1},
+      {"repeated", "repeated_frames", &MethodRow::repeated_frames, 1},
       {"ms/frame", "ms_per_frame", &MethodRow::ms_per_frame, 1},
       {"CPU ms/frame", "cpu_ms_per_frame", &MethodRow::cpu_ms_per_frame, 1},
       {"fps", "fps", &MethodRow::fps, 1},
@@ -108,6 +109,7 @@ nlohmann::json job_json(const SuiteReport& report, const JobResult& r) {
   j["steps"] = r.summary.steps;
   j["frame_errors"] = r.summary.frame_errors;
   j["failures"] = r.summary.vro_failures;
+  j["repeated_frames"] = r.summary.repeated_frames;
   j["resets"] =
       r.summary.filter_steps > 0 ? nlohmann::json(r.summary.resets) : nlohmann::json(nullptr);
   j["ms_per_frame"] = r.summary.ms_per_frame;
@@ -156,7 +158,8 @@ std::string markdown_table(const SuiteReport& report) {
      << "|end − start| of the estimate; NEES median = the median over a run's poses of the "
      << "pose NEES against the ground truth with the covariance the method reports (6 dof: "
      << "≈ 5.3 when consistent, docs/metrics.md); failures = steps whose odometry failed (per "
-        "run); "
+        "run); repeated = frames that repeat the previous one exactly (no new measurement, "
+        "the estimate holds; not failures); "
      << "ms/frame = the estimator's wall time per frame, without reading the frame; CPU "
      << "ms/frame = its thread's CPU time, which other processes on the cores do not "
      << "inflate; fps = 1000 / ms/frame\n\n";

@@ -173,7 +173,11 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
       step.frames_dropped = frames_dropped(frame->timestamp - dataset.timestamp(i - 1), period_s);
     }
     ++summary.steps;
-    summary.vro_failures += step.vro_failed ? 1 : 0;
+    if (step.vro_status == "frozen_frame") {
+      ++summary.repeated_frames;
+    } else if (step.vro_failed) {
+      ++summary.vro_failures;
+    }
     summary.frames_dropped += step.frames_dropped;
     if (step.filter) {
       ++summary.filter_steps;

@@ -64,7 +64,11 @@ struct RunSummary {
   std::size_t frames = 0;        ///< frames in the range
   std::size_t steps = 0;         ///< frames processed (with a pose)
   std::size_t frame_errors = 0;  ///< frames that failed to load
+  /// Steps whose odometry failed; repeated frames do not count (see repeated_frames).
   std::size_t vro_failures = 0;
+  /// Steps whose frame repeats the previous one exactly (vro_status frozen_frame: a stalled
+  /// sensor, 7-Scenes' byte-identical frames): no new measurement, the estimate holds.
+  std::size_t repeated_frames = 0;
   std::size_t frames_dropped = 0;  ///< sum of StepResult::frames_dropped
   double ms_per_frame = 0.0;       ///< mean time of Estimator::process
   /// Mean CPU time of the calling thread in Estimator::process: the step's compute cost

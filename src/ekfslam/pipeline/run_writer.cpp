@@ -84,6 +84,7 @@ nlohmann::json summary_to_json(const RunSummary& s, const nlohmann::json& extra)
   j["steps"] = s.steps;
   j["frame_errors"] = s.frame_errors;
   j["vro_failures"] = s.vro_failures;
+  j["repeated_frames"] = s.repeated_frames;
   j["frames_dropped"] = s.frames_dropped;
   j["ms_per_frame"] = s.ms_per_frame;
   j["cpu_ms_per_frame"] = s.cpu_ms_per_frame;

@@ -117,7 +117,8 @@ std::string frame_time_figure(const ReportRuns& runs) {
 std::string summary_section(const ReportRuns& runs) {
   std::string html =
       "<section id=\"summary\">\n<h2>Summary</h2>\n<table>\n<thead><tr><th>run</th>"
-      "<th>method</th><th>frames</th><th>VRO failures</th><th>resets</th><th>mean map "
+      "<th>method</th><th>frames</th><th>VRO failures</th><th>repeated "
+      "frames</th><th>resets</th><th>mean map "
       "size</th><th>ATE RMSE [m]</th><th>RPE [m/s]</th><th>RPE [deg/s]</th><th>EPEN "
       "[%]</th><th>ms/frame</th><th>seed</th><th>dataset</th></tr></thead>\n<tbody>\n";
   std::string notes;
@@ -125,8 +126,8 @@ std::string summary_section(const ReportRuns& runs) {
     const nlohmann::json& s = run.record.summary;
     html += "<tr>" + cell(swatch(run.colour) + escape_xml(run.record.name)) +
             cell(escape_xml(run.record.method)) + count_cell(s, "steps") +
-            count_cell(s, "vro_failures") + count_cell(s, "resets") +
-            cell(format_fixed(json_number(s, "mean_map_size"), 1));
+            count_cell(s, "vro_failures") + count_cell(s, "repeated_frames") +
+            count_cell(s, "resets") + cell(format_fixed(json_number(s, "mean_map_size"), 1));
     if (run.metrics) {
       const eval::TrajectoryMetrics& m = *run.metrics;
       html += cell(format_fixed(m.ate_rmse_m, 4)) +
