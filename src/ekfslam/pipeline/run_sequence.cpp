@@ -7,6 +7,7 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/baseline_estimator.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 #include "ekfslam/pipeline/vro_estimator.hpp"
@@ -173,7 +174,7 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
       step.frames_dropped = frames_dropped(frame->timestamp - dataset.timestamp(i - 1), period_s);
     }
     ++summary.steps;
-    if (step.vro_status == "frozen_frame") {
+    if (step.vro_status == frontend::to_string(frontend::VroStatus::frozen_frame)) {
       ++summary.repeated_frames;
     } else if (step.vro_failed) {
       ++summary.vro_failures;
