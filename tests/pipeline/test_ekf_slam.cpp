@@ -73,6 +73,31 @@ TEST_F(EkfOnWall, BothMethodsTrackTheWallAndReportTheirStages) {
   }
 }
 
+TEST_F(EkfOnWall, ObservingRangesUpdatesWithTheInliersRangesAndStillTracks) {
+  MethodConfig with_range;
+  with_range.ekf.observe_range = true;
+  for (const char* method : {"ekf", "ekf-fr"}) {
+    const Steps s = run(method, with_range);
+    ASSERT_EQ(s.steps.size(), 20u) << method;
+    EXPECT_LT(final_error(s), 0.04) << method;
+    std::size_t used = 0;
+    std::size_t inliers = 0;
+    for (const StepResult& step : s.steps) {
+      ASSERT_TRUE(step.filter.has_value());
+      EXPECT_LE(step.filter->range_updates + step.filter->range_rejected,
+                step.filter->liis + step.filter->hiis);
+      used += step.filter->range_updates;
+      inliers += step.filter->liis + step.filter->hiis;
+    }
+    // Most inliers' ranges agree with the map (the wall's range noise is the model's).
+    EXPECT_GT(used, inliers / 2) << method;
+  }
+  // Off by default: no range update.
+  for (const StepResult& step : run("ekf").steps) {
+    EXPECT_EQ(step.filter->range_updates + step.filter->range_rejected, 0u);
+  }
+}
+
 TEST_F(EkfOnWall, AnOverestimatedCovarianceMakesEkfFrResetAndEkfNot) {
   // A pixel σ ten times the real one: every stable feature's NIS falls below the paper's
   // lower bound (a left failure), so ekf-fr resets; ekf ignores it.

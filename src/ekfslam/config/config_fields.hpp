@@ -101,6 +101,8 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("ransac_confidence", e.ransac.confidence, 0.5, 0.999999);
     v.integer("ransac_max_hypotheses", e.ransac.max_hypotheses, std::size_t{1}, kMaxCount);
     v.number("hii_gate_probability", e.ransac.hii_gate_probability, 0.5, 0.999999);
+    v.flag("observe_range", e.observe_range);
+    v.number("range_gate_probability", e.range_gate_probability, 0.5, 0.999999);
   });
 
   filter::ConsistencyConfig& t = e.consistency;

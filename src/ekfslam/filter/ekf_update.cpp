@@ -6,31 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "ekfslam/filter/block_update.hpp"
 #include "ekfslam/filter/observation_model.hpp"
-#include "ekfslam/filter/state_operations.hpp"
 
 namespace ekfslam::filter {
 namespace {
 
-void check_index(const EkfState& state, std::size_t i, const char* where) {
-  if (i >= state.feature_count()) {
-    throw std::invalid_argument(std::string(where) + ": feature index " + std::to_string(i) +
-                                " out of range (" + std::to_string(state.feature_count()) +
-                                " features)");
-  }
-}
-
-/// One observation's blocks of H.
-struct LinearizedObservation {
-  Mat27 H_pose;
-  Mat23 H_feature;
-  Eigen::Index column = 0;  ///< offset of the feature in x
-};
-
 /// The pieces every update shares: M = P Hᵀ (n × 2k), S = H M + R (2k × 2k) factorized,
 /// ν (2k), and H by blocks.
 struct Linearization {
-  std::vector<LinearizedObservation> blocks;
+  std::vector<ObservationBlock<2>> blocks;
   VecX innovation;
   MatX PHt;
   Eigen::LLT<MatX> S_llt;
@@ -40,14 +25,13 @@ UpdateResult linearize(const EkfState& state, std::span<const Observation> obser
                        const camera::PinholeCamera& camera, const UpdateConfig& config,
                        Linearization& lin) {
   const Eigen::Index k2 = 2 * static_cast<Eigen::Index>(observations.size());
-  const Eigen::Index n = state.dimension();
   const core::Pose T_world_cam = state.T_world_cam();
   lin.blocks.resize(observations.size());
   lin.innovation.resize(k2);
   for (std::size_t j = 0; j < observations.size(); ++j) {
     const Observation& obs = observations[j];
-    check_index(state, obs.feature, "update");
-    LinearizedObservation& b = lin.blocks[j];
+    check_feature_index(state, obs.feature, "update");
+    ObservationBlock<2>& b = lin.blocks[j];
     b.column = feature_offset(obs.feature);
     const std::optional<Vec2> h =
         observe_feature(camera, T_world_cam, state.x.segment<3>(b.column), &b.H_pose, &b.H_feature);
@@ -57,21 +41,8 @@ UpdateResult linearize(const EkfState& state, std::span<const Observation> obser
     lin.innovation.segment<2>(2 * static_cast<Eigen::Index>(j)) = obs.pixel - *h;
   }
 
-  const MatX& P = state.P;
-  lin.PHt.resize(n, k2);  // M = P Hᵀ, two columns per observation
-  for (std::size_t j = 0; j < lin.blocks.size(); ++j) {
-    const LinearizedObservation& b = lin.blocks[j];
-    lin.PHt.middleCols<2>(2 * static_cast<Eigen::Index>(j)).noalias() =
-        P.leftCols<kPoseSize>() * b.H_pose.transpose() +
-        P.middleCols<kFeatureSize>(b.column) * b.H_feature.transpose();
-  }
-  MatX S(k2, k2);  // S = H M + R, two rows per observation
-  for (std::size_t j = 0; j < lin.blocks.size(); ++j) {
-    const LinearizedObservation& b = lin.blocks[j];
-    S.middleRows<2>(2 * static_cast<Eigen::Index>(j)).noalias() =
-        b.H_pose * lin.PHt.topRows<kPoseSize>() +
-        b.H_feature * lin.PHt.middleRows<kFeatureSize>(b.column);
-  }
+  lin.PHt = times_H_transpose<2>(state.P, lin.blocks);
+  MatX S = H_times<2>(lin.blocks, lin.PHt);
   S.diagonal().array() += config.pixel_sigma_px * config.pixel_sigma_px;
   if (!S.allFinite()) {
     return {UpdateStatus::innovation_not_positive_definite, 0};
@@ -89,7 +60,7 @@ UpdateResult linearize(const EkfState& state, std::span<const Observation> obser
 std::optional<PredictedObservation> predict_observation(const EkfState& state, std::size_t i,
                                                         const camera::PinholeCamera& camera,
                                                         const UpdateConfig& config) {
-  check_index(state, i, "predict_observation");
+  check_feature_index(state, i, "predict_observation");
   Mat27 H_pose;
   Mat23 H_feature;
   const Eigen::Index c = feature_offset(i);
@@ -129,31 +100,11 @@ UpdateResult update(EkfState& state, std::span<const Observation> observations,
   if (const UpdateResult r = linearize(state, observations, camera, config, lin); !r.ok()) {
     return r;
   }
-  const MatX& M = lin.PHt;
-  const MatX K = lin.S_llt.solve(M.transpose()).transpose();  // K = M S⁻¹
-  VecX x = state.x + K * lin.innovation;
-
-  // Joseph form, block-wise: B = (I − KH) P = P − K Mᵀ; C = B Hᵀ;
-  // P ← B (I − KH)ᵀ + K R Kᵀ = B − (C − σ² K) Kᵀ.
-  MatX P = state.P;
-  P.noalias() -= K * M.transpose();
-  MatX C(P.rows(), M.cols());
-  for (std::size_t j = 0; j < lin.blocks.size(); ++j) {
-    const LinearizedObservation& b = lin.blocks[j];
-    C.middleCols<2>(2 * static_cast<Eigen::Index>(j)).noalias() =
-        P.leftCols<kPoseSize>() * b.H_pose.transpose() +
-        P.middleCols<kFeatureSize>(b.column) * b.H_feature.transpose();
-  }
-  C -= (config.pixel_sigma_px * config.pixel_sigma_px) * K;
-  P.noalias() -= C * K.transpose();
-  symmetrize(P);
-
-  if (!x.allFinite() || !P.allFinite()) {
+  const VecX R_diagonal =
+      VecX::Constant(lin.innovation.size(), config.pixel_sigma_px * config.pixel_sigma_px);
+  if (!joseph_update<2>(state, lin.blocks, lin.innovation, R_diagonal, lin.PHt, lin.S_llt)) {
     return {UpdateStatus::non_finite, 0};
   }
-  state.x.swap(x);
-  state.P.swap(P);
-  normalize_quaternion(state);
   return {};
 }
 

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/filter/range_update.hpp"
 #include "ekfslam/filter/state_operations.hpp"
 #include "ekfslam/pipeline/step_from_vro.hpp"
 
@@ -242,6 +243,10 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
     diag.hiis = hii.size();
   }
 
+  if (config_.observe_range) {  // beyond the paper: filter/range_update.hpp
+    observe_inlier_ranges(icm, inliers, diag);
+  }
+
   // Their prior NIS feeds the consistency test (SPEC §5).
   std::vector<std::size_t> inlier_features;
   inlier_features.reserve(inliers.size());
@@ -252,6 +257,27 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
   }
   diag.update_ms += core::ms_since(t);
   return inlier_features;
+}
+
+void EkfSlamEstimator::observe_inlier_ranges(const filter::IndividualCompatibilityResult& icm,
+                                             const std::vector<std::size_t>& inliers,
+                                             FilterDiagnostics& diag) {
+  const frontend::FrameFeatures& frame = vro_.current_features();
+  std::vector<filter::RangeObservation> ranges;
+  ranges.reserve(inliers.size());
+  for (const std::size_t i : inliers) {
+    const filter::IndividuallyCompatibleMatch& m = icm.matches[i];
+    const frontend::Keypoint& kp = frame.keypoints[m.keypoint];
+    if (const auto range = filter::range_of_point(m.feature, kp.p_cam, kp.p_cam_covariance)) {
+      ranges.push_back(*range);
+    }
+  }
+  const filter::RangeUpdateResult result =
+      filter::range_update(state_, ranges, config_.range_gate_probability);
+  if (result.ok()) {
+    diag.range_updates += result.used;
+    diag.range_rejected += result.rejected;
+  }
 }
 
 bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_features,

@@ -27,6 +27,10 @@ struct EkfSlamConfig {
   filter::FilterRansacConfig ransac;
   filter::ConsistencyConfig consistency;
   filter::MapManagementConfig map;
+  /// Beyond the paper (filter/range_update.hpp): after the pixel updates, observe every
+  /// inlier's range in the current frame as well, gated at χ²₁(range_gate_probability).
+  bool observe_range = false;
+  double range_gate_probability = 0.99;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
@@ -70,6 +74,9 @@ class EkfSlamEstimator : public Estimator {
                                        filter::IndividualCompatibilityResult& icm,
                                        FilterDiagnostics& diag);
   // SPEC §5: the consistency test of the step's inliers; false = reset.
+  /// The range update of the step's inliers (indices into icm.matches), when observe_range.
+  void observe_inlier_ranges(const filter::IndividualCompatibilityResult& icm,
+                             const std::vector<std::size_t>& inliers, FilterDiagnostics& diag);
   bool test_consistency(const std::vector<std::size_t>& inlier_features, FilterDiagnostics& diag);
   // SPEC §5 reset: a new process from step k−1, then step k again; returns its inliers.
   std::vector<std::size_t> reset_and_rerun(const camera::PinholeCamera& camera,

@@ -45,6 +45,8 @@ struct FilterDiagnostics {
   std::size_t liis = 0;               ///< low-innovation inliers (§4.C)
   std::size_t hiis = 0;               ///< high-innovation inliers (§4.E)
   std::size_t hypotheses = 0;         ///< in-filter RANSAC hypotheses
+  std::size_t range_updates = 0;      ///< inliers whose range updated the filter (observe_range)
+  std::size_t range_rejected = 0;     ///< inliers whose range failed its gate (observe_range)
   std::size_t features_added = 0;
   std::size_t features_removed = 0;
   // SPEC §5

@@ -49,6 +49,10 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
     j["liis"] = f.liis;
     j["hiis"] = f.hiis;
     j["ransac_hypotheses"] = f.hypotheses;
+    if (f.range_updates > 0 || f.range_rejected > 0) {  // only with ekf.observe_range
+      j["range_updates"] = f.range_updates;
+      j["range_rejected"] = f.range_rejected;
+    }
     j["features_added"] = f.features_added;
     j["features_removed"] = f.features_removed;
     j["consistency_tested"] = f.tested;
