@@ -135,6 +135,8 @@ TEST(RangeUpdate, TheGateLeavesOutARangeFarFromItsPrediction) {
   ASSERT_TRUE(result.ok());
   EXPECT_EQ(result.used, 2u);
   EXPECT_EQ(result.rejected, 1u);
+  EXPECT_GT(result.nis_sum, 0.0);  // two NIS values, each inside the gate (6.63)
+  EXPECT_LT(result.nis_sum, 2.0 * 6.635);
   EXPECT_LT(max_abs_diff(state.x, expected.x), 1e-12);
 
   EkfState unchanged = state;
@@ -142,6 +144,7 @@ TEST(RangeUpdate, TheGateLeavesOutARangeFarFromItsPrediction) {
   const RangeUpdateResult none = range_update(unchanged, outlier, 0.99);
   EXPECT_TRUE(none.ok());
   EXPECT_EQ(none.used, 0u);
+  EXPECT_EQ(none.nis_sum, 0.0);
   EXPECT_TRUE(unchanged.x == state.x && unchanged.P == state.P);
 }
 

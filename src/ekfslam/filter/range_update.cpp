@@ -86,6 +86,7 @@ RangeUpdateResult range_update(EkfState& state, std::span<const RangeObservation
       ++result.rejected;
       continue;
     }
+    result.nis_sum += nu * nu / S;
     blocks.push_back(b);
     innovations.push_back(nu);
     variances.push_back(variance);

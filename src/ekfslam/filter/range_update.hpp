@@ -54,6 +54,7 @@ struct RangeUpdateResult {
   UpdateStatus status = UpdateStatus::ok;
   std::size_t used = 0;      ///< ranges that passed the gate and updated the state
   std::size_t rejected = 0;  ///< ranges outside the gate (or of a feature at the camera centre)
+  double nis_sum = 0.0;  ///< Σ ν²/S_i of the ranges used (each ~χ²₁ truncated by the gate)
   bool ok() const { return status == UpdateStatus::ok; }
 };
 

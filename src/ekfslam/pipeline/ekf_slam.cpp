@@ -277,6 +277,7 @@ void EkfSlamEstimator::observe_inlier_ranges(const filter::IndividualCompatibili
   if (result.ok()) {
     diag.range_updates += result.used;
     diag.range_rejected += result.rejected;
+    diag.range_nis_sum += result.nis_sum;
   }
 }
 

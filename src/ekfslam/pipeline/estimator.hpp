@@ -47,6 +47,7 @@ struct FilterDiagnostics {
   std::size_t hypotheses = 0;         ///< in-filter RANSAC hypotheses
   std::size_t range_updates = 0;      ///< inliers whose range updated the filter (observe_range)
   std::size_t range_rejected = 0;     ///< inliers whose range failed its gate (observe_range)
+  double range_nis_sum = 0.0;         ///< Σ ν²/S of the ranges used (observe_range)
   std::size_t features_added = 0;
   std::size_t features_removed = 0;
   // SPEC §5

@@ -52,6 +52,7 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
     if (f.range_updates > 0 || f.range_rejected > 0) {  // only with ekf.observe_range
       j["range_updates"] = f.range_updates;
       j["range_rejected"] = f.range_rejected;
+      j["range_nis_sum"] = f.range_nis_sum;
     }
     j["features_added"] = f.features_added;
     j["features_removed"] = f.features_removed;
