@@ -68,12 +68,16 @@ TEST(Config, BadValuesAreErrorsThatNameTheKey) {
   EXPECT_NE(error_of("dataset: [unclosed\n").find("not valid YAML"), std::string::npos);
 }
 
-TEST(Config, ReadsTheRangeObservationOfTheFilter) {
+TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
   EXPECT_FALSE(Config{}.method.ekf.observe_range);
   const Config c =
       parse_config("ekf:\n  observe_range: true\n  range_gate_probability: 0.95\n", "r.yaml");
   EXPECT_TRUE(c.method.ekf.observe_range);
   EXPECT_DOUBLE_EQ(c.method.ekf.range_gate_probability, 0.95);
+  EXPECT_EQ(Config{}.method.ekf.min_icms_for_update, 3u);
+  EXPECT_EQ(
+      parse_config("ekf:\n  min_icms_for_update: 0\n", "m.yaml").method.ekf.min_icms_for_update,
+      0u);
   EXPECT_NE(error_of("ekf:\n  observe_range: 3\n").find("ekf.observe_range"), std::string::npos);
   EXPECT_NE(error_of("ekf:\n  range_gate_probability: 1.5\n").find("ekf.range_gate_probability"),
             std::string::npos);

@@ -102,6 +102,7 @@ void visit_fields(Visitor& v, Config& c) {
     v.integer("ransac_max_hypotheses", e.ransac.max_hypotheses, std::size_t{1}, kMaxCount);
     v.number("hii_gate_probability", e.ransac.hii_gate_probability, 0.5, 0.999999);
     v.flag("observe_range", e.observe_range);
+    v.integer("min_icms_for_update", e.min_icms_for_update, std::size_t{0}, kMaxCount);
     v.number("range_gate_probability", e.range_gate_probability, 0.5, 0.999999);
   });
 

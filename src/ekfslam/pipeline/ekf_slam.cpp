@@ -216,6 +216,9 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
   diag.predicted_visible = icm.predicted_visible.size();
   diag.icms = icm.matches.size();
   diag.predict_match_ms += core::ms_since(t);
+  if (icm.matches.size() < config_.min_icms_for_update) {
+    return {};  // too few matches to verify (EkfSlamConfig::min_icms_for_update): no update
+  }
   t = core::now();
 
   // SPEC §4.C: 3-point RANSAC inside the EKF → low-innovation inliers.

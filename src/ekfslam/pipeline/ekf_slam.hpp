@@ -31,6 +31,11 @@ struct EkfSlamConfig {
   /// inlier's range in the current frame as well, gated at χ²₁(range_gate_probability).
   bool observe_range = false;
   double range_gate_probability = 0.99;
+  /// [choice] A step whose search finds fewer ICMs does not update the filter (SPEC §4.C–E
+  /// skipped): no 3-point hypothesis can verify them, and after a VRO failure their search
+  /// regions span the image. 0 keeps SPEC §4.E's literal reading (every ICM gated as an HII
+  /// against the prior).
+  std::size_t min_icms_for_update = 3;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
