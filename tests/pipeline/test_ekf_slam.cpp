@@ -211,6 +211,7 @@ TEST_F(EkfOnWall, ABlankFrameIsAVroFailureAndEkfFrStartsAnewAfterIt) {
   const Steps s = run("ekf-fr", {}, 0, "wall_blank");
   ASSERT_EQ(s.steps.size(), 20u);
   EXPECT_TRUE(s.steps[8].vro_failed);
+  EXPECT_TRUE(s.steps[8].odometry_failed() && !s.steps[8].repeated_frame());
   ASSERT_TRUE(s.steps[9].filter.has_value());
   EXPECT_TRUE(s.steps[9].filter->reset);
   EXPECT_EQ(s.steps[9].filter->reset_reason, "vro_failure");
@@ -236,6 +237,8 @@ TEST_F(EkfOnWall, ARepeatedFrameHoldsThePoseAndResetsNothing) {
     ASSERT_EQ(s.steps.size(), 20u) << method;
     EXPECT_TRUE(s.steps[8].vro_failed) << method;
     EXPECT_EQ(s.steps[8].vro_status, "frozen_frame") << method;
+    EXPECT_TRUE(s.steps[8].repeated_frame() && !s.steps[8].odometry_failed()) << method;
+    EXPECT_FALSE(s.steps[9].repeated_frame() || s.steps[9].odometry_failed()) << method;
     EXPECT_EQ(s.steps[8].T_world_cam.t, s.steps[7].T_world_cam.t) << method;
     for (const StepResult& step : s.steps) {
       ASSERT_TRUE(step.filter.has_value()) << method;

@@ -89,7 +89,7 @@ RunResult run_once(const ConsistencyStudyOptions& options, const sim::FeatureSce
       const bool reset = step.filter && step.filter->reset;
       v.reset.push_back(reset);
       v.consistency_resets += reset && step.filter->reset_reason == "consistency" ? 1 : 0;
-      v.vro_failures += step.vro_failed ? 1 : 0;
+      v.vro_failures += step.odometry_failed() ? 1 : 0;  // as summary.json counts them
       if (step.filter && step.filter->tested) {
         ++v.tested_steps;
         v.pass_ratio_sum += step.filter->pass_ratio;

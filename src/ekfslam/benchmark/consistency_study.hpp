@@ -60,17 +60,17 @@ struct VariantConsistency {
   std::vector<std::size_t> resets_per_step;  ///< per step: runs that reset at it
   std::vector<std::size_t> resets_per_run;   ///< per run: its resets (any reason)
   std::size_t consistency_resets = 0;        ///< resets by the consistency test (all runs)
-  std::size_t vro_failures = 0;              ///< steps whose VRO failed (all runs)
-  std::size_t tested_steps = 0;              ///< steps with stable features (all runs)
-  double mean_pass_ratio = 1.0;              ///< of the consistency test, over the tested steps
-  double min_pass_ratio = 1.0;               ///< the lowest of one step
-  double mean_stable_nis = 0.0;              ///< the stable features' time-averaged NIS, all tests
-  double fraction_inside = 0.0;              ///< of the steps, mean NEES inside the bounds
-  double fraction_above = 0.0;               ///< above the upper bound
-  double fraction_below = 0.0;               ///< below the lower bound
-  double average_nees = 0.0;                 ///< mean of mean_nees over the steps
-  double median_nees = 0.0;                  ///< median of every run's NEES at every step
-  double final_position_error_m = 0.0;       ///< RMS over the runs, at the last step
+  std::size_t vro_failures = 0;  ///< steps whose VRO failed, repeated frames apart (all runs)
+  std::size_t tested_steps = 0;  ///< steps with stable features (all runs)
+  double mean_pass_ratio = 1.0;  ///< of the consistency test, over the tested steps
+  double min_pass_ratio = 1.0;   ///< the lowest of one step
+  double mean_stable_nis = 0.0;  ///< the stable features' time-averaged NIS, all tests
+  double fraction_inside = 0.0;  ///< of the steps, mean NEES inside the bounds
+  double fraction_above = 0.0;   ///< above the upper bound
+  double fraction_below = 0.0;   ///< below the lower bound
+  double average_nees = 0.0;     ///< mean of mean_nees over the steps
+  double median_nees = 0.0;      ///< median of every run's NEES at every step
+  double final_position_error_m = 0.0;  ///< RMS over the runs, at the last step
   std::size_t total_resets() const;
   double resets_per_run_mean() const;
 };

@@ -12,6 +12,10 @@ double StepResult::total_ms() const {
   return total;
 }
 
+bool StepResult::repeated_frame() const {
+  return vro_status == frontend::to_string(frontend::VroStatus::frozen_frame);
+}
+
 StepResult step_from_vro(double timestamp, const frontend::VroResult& vro,
                          const frontend::FrameFeatures& current, bool record_features) {
   StepResult step;

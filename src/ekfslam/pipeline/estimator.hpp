@@ -92,6 +92,11 @@ struct StepResult {
   std::optional<FilterDiagnostics> filter;
 
   double total_ms() const;
+  /// The frame repeated the reference exactly (VroStatus::frozen_frame): no new measurement,
+  /// flagged vro_failed but not a failure of the odometry.
+  bool repeated_frame() const;
+  /// The odometry failed on a new frame: vro_failed and not a repeated frame.
+  bool odometry_failed() const { return vro_failed && !repeated_frame(); }
 };
 
 class Estimator {

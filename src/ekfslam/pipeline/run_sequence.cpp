@@ -174,11 +174,8 @@ RunSummary run_sequence(const io::Dataset& dataset, Estimator& estimator, FrameR
       step.frames_dropped = frames_dropped(frame->timestamp - dataset.timestamp(i - 1), period_s);
     }
     ++summary.steps;
-    if (step.vro_status == frontend::to_string(frontend::VroStatus::frozen_frame)) {
-      ++summary.repeated_frames;
-    } else if (step.vro_failed) {
-      ++summary.vro_failures;
-    }
+    summary.repeated_frames += step.repeated_frame() ? 1 : 0;
+    summary.vro_failures += step.odometry_failed() ? 1 : 0;
     summary.frames_dropped += step.frames_dropped;
     if (step.filter) {
       ++summary.filter_steps;
