@@ -81,14 +81,12 @@ nlohmann::json to_json(const NeesStats& s) {
 
 }  // namespace
 
-std::vector<PoseNeesSample> pose_nees_samples(const io::Trajectory& gt, const io::Trajectory& est,
-                                              const io::PoseCovariances& covariances,
-                                              double max_dt_s, std::size_t* skipped) {
+PoseNeesSamples pose_nees_samples(const io::Trajectory& gt, const io::Trajectory& est,
+                                  const io::PoseCovariances& covariances, double max_dt_s) {
   const std::vector<std::optional<std::size_t>> of_pose = covariance_of_each_pose(est, covariances);
   const std::vector<IndexPair> pairs = associate(gt, est, max_dt_s);
   require_overlap(gt, est, pairs);
-  std::vector<PoseNeesSample> samples;
-  std::size_t not_positive_definite = 0;
+  PoseNeesSamples out;
   for (const IndexPair& pair : pairs) {
     if (!of_pose[pair.est]) {
       continue;
@@ -99,22 +97,20 @@ std::vector<PoseNeesSample> pose_nees_samples(const io::Trajectory& gt, const io
     const auto position = mahalanobis<3>(e.head<3>(), sigma.topLeftCorner<3, 3>());
     const auto rotation = mahalanobis<3>(e.tail<3>(), sigma.bottomRightCorner<3, 3>());
     if (!pose || !position || !rotation) {  // blocks of a near-singular Σ can fail alone
-      ++not_positive_definite;
+      ++out.skipped;
       continue;
     }
-    samples.push_back({est[pair.est].timestamp, *pose, *position, *rotation});
+    out.samples.push_back({est[pair.est].timestamp, *pose, *position, *rotation});
   }
-  if (skipped) {
-    *skipped = not_positive_definite;
-  }
-  return samples;
+  return out;
 }
 
 TrajectoryNees evaluate_nees(const io::Trajectory& gt, const io::Trajectory& est,
                              const io::PoseCovariances& covariances, double max_dt_s) {
   TrajectoryNees out;
-  const std::vector<PoseNeesSample> samples =
-      pose_nees_samples(gt, est, covariances, max_dt_s, &out.skipped);
+  const PoseNeesSamples each = pose_nees_samples(gt, est, covariances, max_dt_s);
+  const std::vector<PoseNeesSample>& samples = each.samples;
+  out.skipped = each.skipped;
   std::vector<double> pose, position, rotation;
   for (const PoseNeesSample& s : samples) {
     pose.push_back(s.pose);

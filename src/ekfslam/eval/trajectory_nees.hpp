@@ -43,14 +43,17 @@ struct TrajectoryNees {
   NeesStats rotation;       ///< 3 dof
 };
 
-/// The NEES of every associated pose with a positive-definite covariance, in ground-truth
-/// order, and the number of those whose covariance is not (`skipped`, may be null). Throws
-/// InputError when a covariance's timestamp matches no pose of `est` (|dt| < 1 µs: the file
-/// belongs to another run) or fewer than 3 poses were associated with `gt`.
-std::vector<PoseNeesSample> pose_nees_samples(const io::Trajectory& gt, const io::Trajectory& est,
-                                              const io::PoseCovariances& covariances,
-                                              double max_dt_s = 0.02,
-                                              std::size_t* skipped = nullptr);
+struct PoseNeesSamples {
+  std::vector<PoseNeesSample> samples;  ///< in ground-truth order
+  std::size_t skipped = 0;              ///< associated poses whose covariance is not PD
+};
+
+/// The NEES of every associated pose with a positive-definite covariance, and the number of
+/// those whose covariance is not. Throws InputError when a covariance's timestamp matches no
+/// pose of `est` (|dt| < 1 µs: the file belongs to another run) or fewer than 3 poses were
+/// associated with `gt`.
+PoseNeesSamples pose_nees_samples(const io::Trajectory& gt, const io::Trajectory& est,
+                                  const io::PoseCovariances& covariances, double max_dt_s = 0.02);
 
 /// The statistics of pose_nees_samples(); all NaN when no pose counts. Throws as it does.
 TrajectoryNees evaluate_nees(const io::Trajectory& gt, const io::Trajectory& est,

@@ -40,8 +40,9 @@ void evaluate(ReportRun& run, double time_origin) {
       run.metrics = eval::evaluate_trajectory(*r.ground_truth, r.trajectory);
       run.position_error = position_error_over_time(*r.ground_truth, r.trajectory, time_origin);
       if (!r.pose_covariances.empty()) {
-        for (const eval::PoseNeesSample& s :
-             eval::pose_nees_samples(*r.ground_truth, r.trajectory, r.pose_covariances)) {
+        const eval::PoseNeesSamples nees =
+            eval::pose_nees_samples(*r.ground_truth, r.trajectory, r.pose_covariances);
+        for (const eval::PoseNeesSample& s : nees.samples) {
           run.pose_nees.push_back({s.timestamp - time_origin, s.pose});
         }
       }
