@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "ekfslam/core/error.hpp"
@@ -90,6 +91,20 @@ TEST(TumTrajectory, MissingFileNamesIt) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/ekfslam/traj.txt"), std::string::npos);
   }
   EXPECT_THROW(write_tum_trajectory("/nonexistent/ekfslam/out.txt", {}), InputError);
+}
+
+TEST(TumTrajectory, AFailedWriteIsAnErrorThatNamesTheFile) {
+  if (!std::filesystem::exists("/dev/full")) {
+    GTEST_SKIP() << "no /dev/full on this system";
+  }
+  try {
+    write_tum_trajectory("/dev/full", sample_trajectory());  // opens, then every write fails
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("error while writing trajectory file '/dev/full'"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(TumTrajectory, PathLength) {

@@ -171,31 +171,24 @@ camera::CameraIntrinsics intrinsics_from_yaml(const CameraYaml& yaml, int defaul
 void write_camera_yaml(const std::filesystem::path& path,
                        const camera::CameraIntrinsics& intrinsics, camera::RangeType range_type,
                        std::optional<double> depth_scale) {
-  std::ofstream out(path);
-  if (!out) {
-    throw InputError("cannot write '" + path.string() +
-                     "': check that its folder exists and is writable");
-  }
-  out << "# camera model (ekfslam camera.yaml; docs/formats.md)\n"
-      << "width: " << intrinsics.width << "\n"
-      << "height: " << intrinsics.height << "\n"
-      << "fx: " << format_double(intrinsics.fx) << "\n"
-      << "fy: " << format_double(intrinsics.fy) << "\n"
-      << "cx: " << format_double(intrinsics.cx) << "\n"
-      << "cy: " << format_double(intrinsics.cy) << "\n"
-      << "k1: " << format_double(intrinsics.k1) << "\n"
-      << "k2: " << format_double(intrinsics.k2) << "\n"
-      << "p1: " << format_double(intrinsics.p1) << "\n"
-      << "p2: " << format_double(intrinsics.p2) << "\n"
-      << "k3: " << format_double(intrinsics.k3) << "\n";
-  if (depth_scale) {
-    out << "depth_scale: " << format_double(*depth_scale) << "\n";
-  }
-  out << "range_type: " << (range_type == camera::RangeType::radial ? "radial" : "z") << "\n";
-  out.flush();
-  if (!out) {
-    throw InputError("error while writing '" + path.string() + "'");
-  }
+  write_text_file(path, "camera file", [&](std::ostream& out) {
+    out << "# camera model (ekfslam camera.yaml; docs/formats.md)\n"
+        << "width: " << intrinsics.width << "\n"
+        << "height: " << intrinsics.height << "\n"
+        << "fx: " << format_double(intrinsics.fx) << "\n"
+        << "fy: " << format_double(intrinsics.fy) << "\n"
+        << "cx: " << format_double(intrinsics.cx) << "\n"
+        << "cy: " << format_double(intrinsics.cy) << "\n"
+        << "k1: " << format_double(intrinsics.k1) << "\n"
+        << "k2: " << format_double(intrinsics.k2) << "\n"
+        << "p1: " << format_double(intrinsics.p1) << "\n"
+        << "p2: " << format_double(intrinsics.p2) << "\n"
+        << "k3: " << format_double(intrinsics.k3) << "\n";
+    if (depth_scale) {
+      out << "depth_scale: " << format_double(*depth_scale) << "\n";
+    }
+    out << "range_type: " << (range_type == camera::RangeType::radial ? "radial" : "z") << "\n";
+  });
 }
 
 }  // namespace ekfslam::io

@@ -60,36 +60,24 @@ PoseCovariances parse_pose_covariances(std::istream& in, const std::string& sour
 }
 
 PoseCovariances read_pose_covariances(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw InputError("cannot open pose covariance file '" + path.string() +
-                     "': check that it exists and is readable");
-  }
+  std::ifstream in = open_input_file(path, "pose covariance file");
   return parse_pose_covariances(in, path.string());
 }
 
 void write_pose_covariances(const std::filesystem::path& path, const PoseCovariances& covariances) {
-  std::ofstream out(path);
-  if (!out) {
-    throw InputError("cannot write pose covariance file '" + path.string() +
-                     "': check that its folder exists and is writable");
-  }
-  out << "# timestamp, then the upper triangle (row by row) of the 6x6 covariance of "
-         "[dr (world, m); dtheta (camera, rad)]\n";
-  for (const StampedCovariance& entry : covariances) {
-    out << format_double(entry.timestamp);
-    for (Eigen::Index r = 0; r < 6; ++r) {
-      for (Eigen::Index c = r; c < 6; ++c) {
-        out << ' ' << format_double(entry.covariance(r, c));
+  write_text_file(path, "pose covariance file", [&](std::ostream& out) {
+    out << "# timestamp, then the upper triangle (row by row) of the 6x6 covariance of "
+           "[dr (world, m); dtheta (camera, rad)]\n";
+    for (const StampedCovariance& entry : covariances) {
+      out << format_double(entry.timestamp);
+      for (Eigen::Index r = 0; r < 6; ++r) {
+        for (Eigen::Index c = r; c < 6; ++c) {
+          out << ' ' << format_double(entry.covariance(r, c));
+        }
       }
+      out << '\n';
     }
-    out << '\n';
-  }
-  out.flush();
-  if (!out) {
-    throw InputError("error while writing pose covariance file '" + path.string() +
-                     "': check the free disk space");
-  }
+  });
 }
 
 }  // namespace ekfslam::io

@@ -6,7 +6,33 @@
 #include <sstream>
 #include <system_error>
 
+#include "ekfslam/core/error.hpp"
+
 namespace ekfslam::io {
+
+std::ifstream open_input_file(const std::filesystem::path& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) {
+    throw InputError("cannot open " + what + " '" + path.string() +
+                     "': check that it exists and is readable");
+  }
+  return in;
+}
+
+void write_text_file(const std::filesystem::path& path, const std::string& what,
+                     const std::function<void(std::ostream&)>& write) {
+  std::ofstream out(path);
+  if (!out) {
+    throw InputError("cannot write " + what + " '" + path.string() +
+                     "': check that its folder exists and is writable");
+  }
+  write(out);
+  out.flush();
+  if (!out) {
+    throw InputError("error while writing " + what + " '" + path.string() +
+                     "': check the free disk space");
+  }
+}
 
 namespace {
 

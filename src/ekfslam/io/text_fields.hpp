@@ -5,8 +5,11 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <istream>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +30,15 @@ std::string format_double(double value);
 
 /// The whole content of a file (binary), or std::nullopt when it cannot be opened.
 std::optional<std::string> read_file_text(const std::filesystem::path& path);
+
+/// `path` opened for reading. Throws InputError "cannot open <what> '<path>': check that it
+/// exists and is readable" when it cannot be.
+std::ifstream open_input_file(const std::filesystem::path& path, const std::string& what);
+
+/// Creates (or truncates) `path` and writes it with write(out), then flushes. Throws
+/// InputError naming <what> and the path when the file cannot be created or writing fails.
+void write_text_file(const std::filesystem::path& path, const std::string& what,
+                     const std::function<void(std::ostream&)>& write);
 
 /// "file:line", for error messages.
 std::string file_line(const std::filesystem::path& file, std::size_t line_number);

@@ -59,33 +59,22 @@ Trajectory parse_tum_trajectory(std::istream& in, const std::string& source_name
 }
 
 Trajectory read_tum_trajectory(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw InputError("cannot open trajectory file '" + path.string() +
-                     "': check that it exists and is readable");
-  }
+  std::ifstream in = open_input_file(path, "trajectory file");
   return parse_tum_trajectory(in, path.string());
 }
 
 void write_tum_trajectory(const std::filesystem::path& path, const Trajectory& trajectory) {
-  std::ofstream out(path);
-  if (!out) {
-    throw InputError("cannot write trajectory file '" + path.string() +
-                     "': check that its folder exists and is writable");
-  }
-  out << "# timestamp tx ty tz qx qy qz qw (T_world_cam)\n";
-  for (const StampedPose& pose : trajectory) {
-    const Vec3& t = pose.T_world_cam.t;
-    const Quat& q = pose.T_world_cam.q;  // [w, x, y, z]
-    out << format_double(pose.timestamp) << ' ' << format_double(t.x()) << ' '
-        << format_double(t.y()) << ' ' << format_double(t.z()) << ' ' << format_double(q[1]) << ' '
-        << format_double(q[2]) << ' ' << format_double(q[3]) << ' ' << format_double(q[0]) << '\n';
-  }
-  out.flush();
-  if (!out) {
-    throw InputError("error while writing trajectory file '" + path.string() +
-                     "': check the free disk space");
-  }
+  write_text_file(path, "trajectory file", [&](std::ostream& out) {
+    out << "# timestamp tx ty tz qx qy qz qw (T_world_cam)\n";
+    for (const StampedPose& pose : trajectory) {
+      const Vec3& t = pose.T_world_cam.t;
+      const Quat& q = pose.T_world_cam.q;  // [w, x, y, z]
+      out << format_double(pose.timestamp) << ' ' << format_double(t.x()) << ' '
+          << format_double(t.y()) << ' ' << format_double(t.z()) << ' ' << format_double(q[1])
+          << ' ' << format_double(q[2]) << ' ' << format_double(q[3]) << ' ' << format_double(q[0])
+          << '\n';
+    }
+  });
 }
 
 double path_length(const Trajectory& trajectory) {

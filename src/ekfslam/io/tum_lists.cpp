@@ -14,15 +14,6 @@ namespace ekfslam::io {
 
 namespace {
 
-std::ifstream open_list_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) {
-    throw InputError("cannot open list file '" + file.string() +
-                     "': check that it exists and is readable");
-  }
-  return in;
-}
-
 double parse_timestamp(std::string_view field, const std::filesystem::path& file,
                        std::size_t line_number) {
   const auto value = parse_double(field);
@@ -49,7 +40,7 @@ std::vector<ListEntry> parse_tum_list(std::istream& in, const std::filesystem::p
 }
 
 std::vector<ListEntry> read_tum_list(const std::filesystem::path& file) {
-  std::ifstream in = open_list_file(file);
+  std::ifstream in = open_input_file(file, "list file");
   return parse_tum_list(in, file);
 }
 
@@ -122,7 +113,7 @@ std::vector<ImagePair> parse_associations(std::istream& in, const std::filesyste
 std::vector<ImagePair> read_associations(const std::filesystem::path& file,
                                          const std::vector<ListEntry>& colour,
                                          const std::vector<ListEntry>& depth) {
-  std::ifstream in = open_list_file(file);
+  std::ifstream in = open_input_file(file, "list file");
   return parse_associations(in, file, colour, depth);
 }
 
