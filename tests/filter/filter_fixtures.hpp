@@ -85,6 +85,27 @@ inline MatX identity_except_quat(Eigen::Index n, const Mat4& J_q) {
   return J;
 }
 
+/// The textbook EKF update with dense matrices — S = H P Hᵀ + R, K = P Hᵀ S⁻¹, x + K ν,
+/// P in Joseph form, symmetrized — then q/|q| with J P Jᵀ: the reference the block-wise
+/// updates are tested against.
+inline EkfState textbook_update(const EkfState& prior, const MatX& H, const VecX& nu,
+                                const MatX& R) {
+  const Eigen::Index n = prior.dimension();
+  const MatX S = H * prior.P * H.transpose() + R;
+  const MatX K = S.ldlt().solve(H * prior.P).transpose();
+  EkfState post = prior;
+  post.x = prior.x + K * nu;
+  const MatX I_KH = MatX::Identity(n, n) - K * H;
+  MatX P = I_KH * prior.P * I_KH.transpose() + K * R * K.transpose();
+  P = (0.5 * (P + P.transpose())).eval();
+  const Quat q = post.x.segment<4>(kQuatOffset);
+  const Mat4 J_q = (Mat4::Identity() - q.normalized() * q.normalized().transpose()) / q.norm();
+  const MatX J = identity_except_quat(n, J_q);
+  post.x.segment<4>(kQuatOffset) = q.normalized();
+  post.P = J * P * J.transpose();
+  return post;
+}
+
 /// ∂q/∂δθ at δθ = 0 for q = q̂ ⊗ exp(δθ): ½ L(q̂) [0; I].
 inline Eigen::Matrix<double, 4, 3> quat_perturbation_jacobian(const Quat& q_hat) {
   Mat4 L;

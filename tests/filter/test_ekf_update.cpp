@@ -43,27 +43,14 @@ void dense_linearization(const EkfState& state, const std::vector<Observation>& 
   }
 }
 
-/// The textbook EKF update with dense matrices, Joseph form, then q/|q| with J P Jᵀ.
+/// The textbook update of the stacked pixel observations.
 EkfState textbook_update(const EkfState& prior, const std::vector<Observation>& observations,
                          const camera::PinholeCamera& camera, double sigma_px) {
   MatX H;
   VecX nu;
   dense_linearization(prior, observations, camera, H, nu);
-  const Eigen::Index n = prior.dimension();
-  const MatX R = sigma_px * sigma_px * MatX::Identity(H.rows(), H.rows());
-  const MatX S = H * prior.P * H.transpose() + R;
-  const MatX K = S.ldlt().solve(H * prior.P).transpose();
-  EkfState post = prior;
-  post.x = prior.x + K * nu;
-  const MatX I_KH = MatX::Identity(n, n) - K * H;
-  MatX P = I_KH * prior.P * I_KH.transpose() + K * R * K.transpose();
-  P = (0.5 * (P + P.transpose())).eval();
-  const Quat q = post.x.segment<4>(kQuatOffset);
-  const Mat4 J_q = (Mat4::Identity() - q.normalized() * q.normalized().transpose()) / q.norm();
-  const MatX J = test::identity_except_quat(n, J_q);
-  post.x.segment<4>(kQuatOffset) = q.normalized();
-  post.P = J * P * J.transpose();
-  return post;
+  return test::textbook_update(prior, H, nu,
+                               sigma_px * sigma_px * MatX::Identity(H.rows(), H.rows()));
 }
 
 /// Observations of the given features: their predicted pixels plus a few pixels of noise.

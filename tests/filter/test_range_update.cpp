@@ -69,12 +69,11 @@ TEST(RangeOfPoint, TakesTheNormAndTheSigmaAlongTheRay) {
   EXPECT_FALSE(range_of_point(0, p, Mat3::Zero()));
 }
 
-/// The textbook dense update with per-row R, Joseph form, then q/|q| with J P Jᵀ.
+/// The textbook update of the stacked ranges (R = diag σ²).
 EkfState textbook_range_update(const EkfState& prior,
                                const std::vector<RangeObservation>& observations) {
-  const Eigen::Index n = prior.dimension();
   const Eigen::Index k = static_cast<Eigen::Index>(observations.size());
-  MatX H = MatX::Zero(k, n);
+  MatX H = MatX::Zero(k, prior.dimension());
   VecX nu(k);
   VecX r(k);
   for (Eigen::Index j = 0; j < k; ++j) {
@@ -87,20 +86,7 @@ EkfState textbook_range_update(const EkfState& prior,
     H.block<1, 3>(j, feature_offset(obs.feature)) = H_feature;
     r[j] = obs.sigma_m * obs.sigma_m;
   }
-  const MatX R = r.asDiagonal();
-  const MatX S = H * prior.P * H.transpose() + R;
-  const MatX K = S.ldlt().solve(H * prior.P).transpose();
-  EkfState post = prior;
-  post.x = prior.x + K * nu;
-  const MatX I_KH = MatX::Identity(n, n) - K * H;
-  MatX P = I_KH * prior.P * I_KH.transpose() + K * R * K.transpose();
-  P = (0.5 * (P + P.transpose())).eval();
-  const Quat q = post.x.segment<4>(kQuatOffset);
-  const Mat4 J_q = (Mat4::Identity() - q.normalized() * q.normalized().transpose()) / q.norm();
-  const MatX J = test::identity_except_quat(n, J_q);
-  post.x.segment<4>(kQuatOffset) = q.normalized();
-  post.P = J * P * J.transpose();
-  return post;
+  return test::textbook_update(prior, H, nu, r.asDiagonal());
 }
 
 TEST(RangeUpdate, EqualsTheTextbookDenseUpdate) {

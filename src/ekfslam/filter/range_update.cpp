@@ -6,33 +6,29 @@
 #include <vector>
 
 #include "ekfslam/core/chi_square.hpp"
-#include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/filter/block_update.hpp"
+#include "ekfslam/filter/observation_model.hpp"
 
 namespace ekfslam::filter {
 
 std::optional<double> observe_range(const core::Pose& T_world_cam, const Vec3& p_world_feature,
                                     Mat17* J_range_pose, Mat13* J_range_feature) {
   const bool want_jacobians = J_range_pose != nullptr || J_range_feature != nullptr;
-  Mat34 J_pcam_q;  // ∂p_cam/∂q
-  Mat3 Rt;         // ∂p_cam/∂f = R(q)ᵀ = −∂p_cam/∂r
+  Mat37 J_pcam_pose;
+  Mat3 J_pcam_f;
   const Vec3 p_cam =
-      core::rotate_inverse(T_world_cam.q, p_world_feature - T_world_cam.t,
-                           want_jacobians ? &J_pcam_q : nullptr, want_jacobians ? &Rt : nullptr);
+      camera_frame_point(T_world_cam, p_world_feature, want_jacobians ? &J_pcam_pose : nullptr,
+                         want_jacobians ? &J_pcam_f : nullptr);
   const double range = p_cam.norm();
   if (!(range > 0.0) || !std::isfinite(range)) {
     return std::nullopt;
   }
-  if (want_jacobians) {
-    const Mat13 J_range_pcam = p_cam.transpose() / range;
-    const Mat13 J_f = J_range_pcam * Rt;
-    if (J_range_pose) {
-      J_range_pose->leftCols<3>() = -J_f;
-      J_range_pose->rightCols<4>() = J_range_pcam * J_pcam_q;
-    }
-    if (J_range_feature) {
-      *J_range_feature = J_f;
-    }
+  const Mat13 J_range_pcam = p_cam.transpose() / range;
+  if (J_range_pose) {
+    *J_range_pose = J_range_pcam * J_pcam_pose;
+  }
+  if (J_range_feature) {
+    *J_range_feature = J_range_pcam * J_pcam_f;
   }
   return range;
 }
