@@ -84,6 +84,29 @@ TEST_P(ObservationModelTest, ProjectsTheCameraFramePoint) {
   }
 }
 
+TEST(CameraFramePoint, IsTheInverseTransformAndJacobiansMatchNumerical) {
+  core::RandomSource rng(105);
+  for (int s = 0; s < kSamples; ++s) {
+    const core::Pose T_world_cam = random_pose(rng);
+    const Vec3 p_cam = random_point_in_view(rng);
+    const Vec3 p_world = T_world_cam.transform(p_cam);
+    Mat37 J_pose;
+    Mat3 J_feature;
+    EXPECT_LT((camera_frame_point(T_world_cam, p_world, &J_pose, &J_feature) - p_cam).norm(),
+              1e-12);
+    EXPECT_EQ(camera_frame_point(T_world_cam, p_world),
+              camera_frame_point(T_world_cam, p_world, &J_pose, nullptr));
+    const auto of_pose = [&](const VecX& v) -> VecX {
+      return camera_frame_point(pose_from(v), p_world);
+    };
+    const auto of_feature = [&](const VecX& v) -> VecX {
+      return camera_frame_point(T_world_cam, Vec3(v));
+    };
+    EXPECT_LT(max_abs_diff(J_pose, numerical_jacobian(of_pose, to_vector(T_world_cam))), 1e-8);
+    EXPECT_LT(max_abs_diff(J_feature, numerical_jacobian(of_feature, p_world)), 1e-8);
+  }
+}
+
 TEST_P(ObservationModelTest, JacobiansMatchNumerical) {
   core::RandomSource rng(104);
   for (int s = 0; s < kSamples; ++s) {
