@@ -31,6 +31,21 @@ struct ObservationBlock {
   Eigen::Index column = 0;
 };
 
+/// H P Hᵀ of one observation (Rows × Rows, symmetrized) from the pose block, the feature's
+/// block and their cross-covariance only: O(1) in the map size. S = this + R.
+template <int Rows>
+Eigen::Matrix<double, Rows, Rows> observation_covariance(const MatX& P,
+                                                         const ObservationBlock<Rows>& b) {
+  const Mat7 P_ss = P.topLeftCorner<kPoseSize, kPoseSize>();
+  const Mat73 P_sf = P.block<kPoseSize, kFeatureSize>(0, b.column);
+  const Mat3 P_ff = P.block<kFeatureSize, kFeatureSize>(b.column, b.column);
+  const Eigen::Matrix<double, Rows, Rows> cross = b.H_pose * P_sf * b.H_feature.transpose();
+  const Eigen::Matrix<double, Rows, Rows> HPHt = b.H_pose * P_ss * b.H_pose.transpose() + cross +
+                                                 cross.transpose() +
+                                                 b.H_feature * P_ff * b.H_feature.transpose();
+  return 0.5 * (HPHt + HPHt.transpose());
+}
+
 /// A Hᵀ (n × Rows·k) for a symmetric n × n A (the covariance).
 template <int Rows>
 MatX times_H_transpose(const MatX& A, std::span<const ObservationBlock<Rows>> blocks) {

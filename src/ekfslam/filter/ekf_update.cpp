@@ -61,24 +61,16 @@ std::optional<PredictedObservation> predict_observation(const EkfState& state, s
                                                         const camera::PinholeCamera& camera,
                                                         const UpdateConfig& config) {
   check_feature_index(state, i, "predict_observation");
-  Mat27 H_pose;
-  Mat23 H_feature;
-  const Eigen::Index c = feature_offset(i);
-  const std::optional<Vec2> pixel =
-      observe_feature(camera, state.T_world_cam(), state.x.segment<3>(c), &H_pose, &H_feature);
+  ObservationBlock<2> b;
+  b.column = feature_offset(i);
+  const std::optional<Vec2> pixel = observe_feature(
+      camera, state.T_world_cam(), state.x.segment<3>(b.column), &b.H_pose, &b.H_feature);
   if (!pixel) {
     return std::nullopt;
   }
-  const MatX& P = state.P;
-  const Mat7 P_ss = P.topLeftCorner<kPoseSize, kPoseSize>();
-  const Mat73 P_sf = P.block<kPoseSize, kFeatureSize>(0, c);
-  const Mat3 P_ff = P.block<kFeatureSize, kFeatureSize>(c, c);
-  const Mat2 cross = H_pose * P_sf * H_feature.transpose();
   PredictedObservation prediction;
   prediction.pixel = *pixel;
-  prediction.S = H_pose * P_ss * H_pose.transpose() + cross + cross.transpose() +
-                 H_feature * P_ff * H_feature.transpose();
-  prediction.S = 0.5 * (prediction.S + prediction.S.transpose()).eval();
+  prediction.S = observation_covariance<2>(state.P, b);
   prediction.S.diagonal().array() += config.pixel_sigma_px * config.pixel_sigma_px;
   return prediction;
 }

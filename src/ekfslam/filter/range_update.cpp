@@ -69,14 +69,8 @@ RangeUpdateResult range_update(EkfState& state, std::span<const RangeObservation
       ++result.rejected;
       continue;
     }
-    // S_i from the pose block, f_i's block and their cross-covariance only.
-    const Mat13 cross = b.H_pose * P.block<kPoseSize, kFeatureSize>(0, b.column);
     const double variance = obs.sigma_m * obs.sigma_m;
-    const double S = (b.H_pose * P.topLeftCorner<kPoseSize, kPoseSize>() * b.H_pose.transpose() +
-                      2.0 * cross * b.H_feature.transpose() +
-                      b.H_feature * P.block<kFeatureSize, kFeatureSize>(b.column, b.column) *
-                          b.H_feature.transpose())(0, 0) +
-                     variance;
+    const double S = observation_covariance<1>(P, b)(0, 0) + variance;
     const double nu = obs.range_m - *h;
     if (!(S > 0.0) || !(nu * nu < gate * S)) {
       ++result.rejected;

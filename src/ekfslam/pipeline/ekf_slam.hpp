@@ -78,10 +78,10 @@ class EkfSlamEstimator : public Estimator {
                                        const frontend::VroResult& vro,
                                        filter::IndividualCompatibilityResult& icm,
                                        FilterDiagnostics& diag);
-  // SPEC §5: the consistency test of the step's inliers; false = reset.
-  /// The range update of the step's inliers (indices into icm.matches), when observe_range.
+  // Beyond the paper: the range update of the step's inliers (indices into icm.matches).
   void observe_inlier_ranges(const filter::IndividualCompatibilityResult& icm,
                              const std::vector<std::size_t>& inliers, FilterDiagnostics& diag);
+  // SPEC §5: the consistency test of the step's inliers; false = reset.
   bool test_consistency(const std::vector<std::size_t>& inlier_features, FilterDiagnostics& diag);
   // SPEC §5 reset: a new process from step k−1, then step k again; returns its inliers.
   std::vector<std::size_t> reset_and_rerun(const camera::PinholeCamera& camera,
