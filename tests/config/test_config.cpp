@@ -79,6 +79,24 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
       parse_config("ekf:\n  min_icms_for_update: 0\n", "m.yaml").method.ekf.min_icms_for_update,
       0u);
   EXPECT_NE(error_of("ekf:\n  observe_range: 3\n").find("ekf.observe_range"), std::string::npos);
+  const Config robust = parse_config(
+      "features:\n  min_keypoints: 120\n  adaptive_contrast_divisor: 3\nvro:\n  retry_ratio: 0.9\n"
+      "ekf:\n  min_liis_for_update: 6\n  odometry_check: false\n"
+      "  odometry_check_probability: 0.99\n",
+      "r.yaml");
+  EXPECT_EQ(robust.method.vro.features.min_keypoints, 120);
+  EXPECT_DOUBLE_EQ(robust.method.vro.features.adaptive_contrast_divisor, 3.0);
+  EXPECT_DOUBLE_EQ(robust.method.vro.retry_ratio, 0.9);
+  EXPECT_EQ(robust.method.ekf.min_liis_for_update, 6u);
+  EXPECT_FALSE(robust.method.ekf.odometry_check);
+  EXPECT_DOUBLE_EQ(robust.method.ekf.odometry_check_probability, 0.99);
+  EXPECT_NE(error_of("vro:\n  retry_ratio: 1.5\n").find("vro.retry_ratio"), std::string::npos);
+  EXPECT_NE(error_of("features:\n  adaptive_contrast_divisor: 0.5\n")
+                .find("features.adaptive_contrast_divisor"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("ekf:\n  odometry_check_probability: 1\n").find("ekf.odometry_check_probability"),
+      std::string::npos);
   EXPECT_NE(error_of("ekf:\n  range_gate_probability: 1.5\n").find("ekf.range_gate_probability"),
             std::string::npos);
 }

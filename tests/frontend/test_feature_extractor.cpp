@@ -467,3 +467,34 @@ TEST(FeatureExtractorScaling, DownscaledDetectionMapsKeypointsBackToFullResoluti
 
 }  // namespace
 }  // namespace ekfslam::frontend
+
+namespace ekfslam::frontend {
+namespace {
+
+TEST(FeatureExtractorAdaptive, AFrameWithTooFewKeypointsIsDetectedAgainMoreSensitively) {
+  // A faint texture: a tenth of the blob texture's contrast.
+  cv::Mat faint;
+  test::blob_texture(43).convertTo(faint, CV_8UC1, 0.1, 115.0);
+  const io::Frame frame = test::plane_frame(faint);
+  const FrameFeatures one_pass = FeatureExtractor(FeatureConfig{}).extract(frame);
+  EXPECT_EQ(one_pass.detection_passes, 1);
+
+  FeatureConfig adaptive;
+  adaptive.min_keypoints = static_cast<int>(one_pass.keypoints.size()) + 1;
+  const FrameFeatures more = FeatureExtractor(adaptive).extract(frame);
+  EXPECT_GE(more.detection_passes, 2);
+  EXPECT_GT(more.keypoints.size(), one_pass.keypoints.size());
+  EXPECT_EQ(more.descriptors.size(), more.keypoints.size());
+
+  // Enough keypoints: one pass, the same keypoints as without adaptive detection.
+  adaptive.min_keypoints = static_cast<int>(one_pass.keypoints.size());
+  const FrameFeatures enough = FeatureExtractor(adaptive).extract(frame);
+  EXPECT_EQ(enough.detection_passes, 1);
+  ASSERT_EQ(enough.keypoints.size(), one_pass.keypoints.size());
+  for (std::size_t i = 0; i < enough.keypoints.size(); ++i) {
+    EXPECT_EQ(enough.keypoints[i].pixel, one_pass.keypoints[i].pixel);
+  }
+}
+
+}  // namespace
+}  // namespace ekfslam::frontend

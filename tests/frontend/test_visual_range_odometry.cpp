@@ -8,6 +8,7 @@
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/io/dataset.hpp"
+#include "ekfslam/sim/feature_simulation.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
 #include "support/test_data.hpp"
 
@@ -179,6 +180,118 @@ TEST(VisualRangeOdometryRealData, StaticSr4000BurstShowsNoMotion) {
     EXPECT_LT(core::rotation_vector(r.T_prev_cur.q).norm() / kDeg, 2.0) << "frame " << k;
     EXPECT_LT(translation_mahalanobis2(r, core::Pose{}), 2.0 * kChi2_3dof_999) << "frame " << k;
   }
+}
+
+}  // namespace
+}  // namespace ekfslam::frontend
+
+namespace ekfslam::frontend {
+namespace {
+
+/// `descriptors` row `i` plus a random offset of norm `offset`.
+std::vector<float> moved_row(const Descriptors& descriptors, std::size_t i, double offset,
+                             core::RandomSource& rng) {
+  std::vector<float> row(descriptors.float_row(i),
+                         descriptors.float_row(i) + descriptors.dimension());
+  Eigen::VectorXd d(row.size());
+  for (Eigen::Index j = 0; j < d.size(); ++j) {
+    d[j] = rng.normal();
+  }
+  d *= offset / d.norm();
+  for (std::size_t j = 0; j < row.size(); ++j) {
+    row[j] += static_cast<float>(d[static_cast<Eigen::Index>(j)]);
+  }
+  return row;
+}
+
+/// Two frames of the feature-level scene whose every match is ambiguous: the previous
+/// frame's descriptors are 50 off, and each current keypoint has a twin 1 m away whose
+/// descriptor is 30 off its own, so the nearest-to-second ratio is ≈ 50 / √(50² + 30²) = 0.86.
+std::pair<FrameFeatures, FrameFeatures> ambiguous_frames() {
+  const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
+  core::RandomSource rng(31);
+  const FrameFeatures seen0 = scene.observe(0, rng);
+  const FrameFeatures seen1 = scene.observe(1, rng);
+  FrameFeatures previous = seen0;
+  previous.descriptors.clear();
+  for (std::size_t i = 0; i < seen0.keypoints.size(); ++i) {
+    previous.descriptors.push_back_floats(moved_row(seen0.descriptors, i, 50.0, rng).data());
+  }
+  FrameFeatures current = seen1;
+  for (std::size_t i = 0; i < seen1.keypoints.size(); ++i) {
+    Keypoint twin = seen1.keypoints[i];
+    twin.p_cam += Vec3(1.0, 0.0, 0.0);
+    twin.pixel += Vec2(40.0, 0.0);
+    current.keypoints.push_back(twin);
+    current.descriptors.push_back_floats(moved_row(seen1.descriptors, i, 30.0, rng).data());
+  }
+  return {previous, current};
+}
+
+TEST(VisualRangeOdometryRetry, ARelaxedRatioRecoversAStepOfAmbiguousMatches) {
+  const auto [previous, current] = ambiguous_frames();
+  for (const double retry_ratio : {0.0, 0.95}) {
+    VroConfig config;
+    config.retry_ratio = retry_ratio;
+    VisualRangeOdometry vro(config);
+    core::RandomSource rng(5);
+    (void)vro.process_features(previous, rng);
+    const VroResult result = vro.process_features(current, rng);
+    if (retry_ratio == 0.0) {
+      EXPECT_FALSE(result.ok()) << to_string(result.status);
+      EXPECT_FALSE(result.retried);
+    } else {
+      ASSERT_TRUE(result.ok()) << to_string(result.status);
+      EXPECT_TRUE(result.retried);
+      EXPECT_GE(result.inliers, 8u);
+      const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
+      const core::Pose truth = core::compose(core::inverse(scene.true_pose(0)), scene.true_pose(1));
+      EXPECT_LT((result.T_prev_cur.t - truth.t).norm(), 0.01);
+    }
+  }
+}
+
+TEST(VisualRangeOdometryFailureMotion, AFailedStepRepeatsTheLastGoodMotionWhenAsked) {
+  const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
+  for (const FailureMotion motion : {FailureMotion::zero, FailureMotion::constant_velocity}) {
+    VroConfig config;
+    config.failure_motion = motion;
+    VisualRangeOdometry vro(config);
+    core::RandomSource rng(8);
+    (void)vro.process_features(scene.observe(0, rng), rng);
+    const VroResult good = vro.process_features(scene.observe(1, rng), rng);
+    ASSERT_TRUE(good.ok());
+    // Frame 2 with every descriptor drowned in noise ten times its norm: nothing matches.
+    const FrameFeatures seen2 = scene.observe(2, rng);
+    FrameFeatures unmatched = seen2;
+    unmatched.descriptors.clear();
+    for (std::size_t i = 0; i < seen2.keypoints.size(); ++i) {
+      unmatched.descriptors.push_back_floats(moved_row(seen2.descriptors, i, 5000.0, rng).data());
+    }
+    const VroResult failed = vro.process_features(unmatched, rng);
+    ASSERT_TRUE(failed.failed());
+    EXPECT_EQ(failed.covariance, vro.process_features(FrameFeatures{}, rng).covariance);
+    if (motion == FailureMotion::zero) {
+      EXPECT_EQ(failed.T_prev_cur.t, Vec3::Zero());
+    } else {
+      EXPECT_EQ(failed.T_prev_cur.t, good.T_prev_cur.t);
+      EXPECT_EQ(failed.T_prev_cur.q, good.T_prev_cur.q);
+    }
+  }
+}
+
+TEST(VisualRangeOdometryFailureMotion, AFrameWithoutKeypointsStaysStill) {
+  // Its reference is kept: the next step spans it, so it must not move on its own.
+  const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
+  VroConfig config;
+  config.failure_motion = FailureMotion::constant_velocity;
+  VisualRangeOdometry vro(config);
+  core::RandomSource rng(9);
+  (void)vro.process_features(scene.observe(0, rng), rng);
+  ASSERT_TRUE(vro.process_features(scene.observe(1, rng), rng).ok());
+  const VroResult blank = vro.process_features(FrameFeatures{}, rng);
+  EXPECT_EQ(blank.status, VroStatus::too_few_keypoints);
+  EXPECT_EQ(blank.T_prev_cur.t, Vec3::Zero());
 }
 
 }  // namespace

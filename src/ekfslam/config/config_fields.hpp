@@ -48,6 +48,8 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("intensity_high_percentile", f.intensity.high_percentile, 0.0, 100.0);
     v.number("intensity_gamma", f.intensity.gamma, 1e-3, 100.0);
     v.integer("detection_max_width", f.detection_max_width, 0, 100000);
+    v.integer("min_keypoints", f.min_keypoints, 0, 100000);
+    v.number("adaptive_contrast_divisor", f.adaptive_contrast_divisor, 1.0, 1000.0);
     v.integer("depth_edge_radius_px", f.depth_edge_radius_px, 0, 100);
     v.number("depth_edge_sigmas", f.depth_edge_sigmas, 1e-6, 1000.0);
   });
@@ -87,6 +89,11 @@ void visit_fields(Visitor& v, Config& c) {
                                            {"anisotropic", frontend::VroFit::anisotropic}});
     v.number("failure_sigma_translation_m", c.method.vro.failure_sigma_translation_m, 1e-6, 100.0);
     v.number("failure_sigma_rotation", c.method.vro.failure_sigma_rotation, 1e-6, 10.0);
+    v.number("retry_ratio", c.method.vro.retry_ratio, 0.0, 1.0);
+    v.choice("failure_motion", c.method.vro.failure_motion,
+             ChoiceNames<frontend::FailureMotion>{
+                 {"zero", frontend::FailureMotion::zero},
+                 {"constant_velocity", frontend::FailureMotion::constant_velocity}});
   });
 
   pipeline::EkfSlamConfig& e = c.method.ekf;
@@ -103,6 +110,9 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("hii_gate_probability", e.ransac.hii_gate_probability, 0.5, 0.999999);
     v.flag("observe_range", e.observe_range);
     v.integer("min_icms_for_update", e.min_icms_for_update, std::size_t{0}, kMaxCount);
+    v.integer("min_liis_for_update", e.min_liis_for_update, std::size_t{0}, kMaxCount);
+    v.flag("odometry_check", e.odometry_check);
+    v.number("odometry_check_probability", e.odometry_check_probability, 1e-6, 0.999999);
     v.number("range_gate_probability", e.range_gate_probability, 0.5, 0.999999);
   });
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -57,6 +58,11 @@ void validate(const FeatureConfig& c) {
                  "FeatureConfig.depth_edge_sigmas", "finite and > 0", c.depth_edge_sigmas);
   require_config(c.detection_max_width >= 0, "FeatureConfig.detection_max_width",
                  ">= 0 (0 = never)", c.detection_max_width);
+  require_config(c.min_keypoints >= 0, "FeatureConfig.min_keypoints", ">= 0 (0 = one pass)",
+                 c.min_keypoints);
+  require_config(std::isfinite(c.adaptive_contrast_divisor) && c.adaptive_contrast_divisor >= 1.0,
+                 "FeatureConfig.adaptive_contrast_divisor", "finite and >= 1",
+                 c.adaptive_contrast_divisor);
   validate(c.intensity);
 }
 
@@ -139,6 +145,7 @@ cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapp
 
 struct FeatureExtractor::Detector {
   cv::Ptr<cv::Feature2D> feature2d;
+  cv::Ptr<cv::Feature2D> sensitive;  ///< SIFT at the divided contrast (adaptive passes)
   DescriptorKind kind = DescriptorKind::float_l2;
   std::size_t dimension = 0;
   int descriptor_type = CV_32F;
@@ -151,6 +158,12 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config)
     detector_->feature2d =
         cv::SIFT::create(config_.max_features, config_.sift_octave_layers,
                          config_.sift_contrast_threshold, config_.sift_edge_threshold);
+    if (config_.min_keypoints > 0) {
+      detector_->sensitive =
+          cv::SIFT::create(config_.max_features, config_.sift_octave_layers,
+                           config_.sift_contrast_threshold / config_.adaptive_contrast_divisor,
+                           config_.sift_edge_threshold);
+    }
     detector_->kind = DescriptorKind::float_l2;
     detector_->dimension = kSiftDimension;
     detector_->descriptor_type = CV_32F;
@@ -169,35 +182,64 @@ FeatureExtractor& FeatureExtractor::operator=(FeatureExtractor&&) noexcept = def
 
 FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
   validate_frame(frame, "FeatureExtractor");
-  FrameFeatures out;
-  out.descriptors = Descriptors(detector_->kind, detector_->dimension);
-
   const cv::Mat image = to_detector_image(frame.intensity, config_.intensity);
-  const bool has_confidence = !frame.confidence.empty();
   const float threshold = confidence_threshold(frame, config_.min_confidence_ratio);
   cv::Mat mask;
   if (config_.mask_unusable_pixels) {
     mask = usable_pixel_mask(frame, threshold);
   }
-  std::vector<cv::KeyPoint> cv_keypoints;
-  cv::Mat cv_descriptors;
   const int max_width = config_.detection_max_width;
   const double scale =
       max_width > 0 && image.cols > max_width ? static_cast<double>(max_width) / image.cols : 1.0;
+  FrameFeatures out = extract_pass(frame, image, mask, threshold, scale, *detector_->feature2d);
+  out.detection_passes = 1;
+
+  // Adaptive detection (FeatureConfig::min_keypoints): more sensitive passes while too few
+  // keypoints are usable; the pass with the most is kept.
+  const auto wanted = static_cast<std::size_t>(config_.min_keypoints);
+  const auto try_pass = [&](double pass_scale, cv::Feature2D& detector) {
+    if (out.keypoints.size() >= wanted) {
+      return;
+    }
+    FrameFeatures more = extract_pass(frame, image, mask, threshold, pass_scale, detector);
+    more.detection_passes = out.detection_passes + 1;
+    if (more.keypoints.size() > out.keypoints.size()) {
+      out = std::move(more);
+    } else {
+      out.detection_passes = more.detection_passes;
+    }
+  };
+  if (scale < 1.0) {
+    try_pass(1.0, *detector_->feature2d);
+  }
+  if (detector_->sensitive) {
+    try_pass(1.0, *detector_->sensitive);
+  }
+  return out;
+}
+
+FrameFeatures FeatureExtractor::extract_pass(const io::Frame& frame, const cv::Mat& image,
+                                             const cv::Mat& mask, float threshold, double scale,
+                                             cv::Feature2D& detector) const {
+  FrameFeatures out;
+  out.descriptors = Descriptors(detector_->kind, detector_->dimension);
+  const bool has_confidence = !frame.confidence.empty();
+  std::vector<cv::KeyPoint> cv_keypoints;
+  cv::Mat cv_descriptors;
   if (scale < 1.0) {
     cv::Mat small, small_mask;
     cv::resize(image, small, cv::Size(), scale, scale, cv::INTER_AREA);
     if (!mask.empty()) {
       cv::resize(mask, small_mask, small.size(), 0.0, 0.0, cv::INTER_NEAREST);
     }
-    detector_->feature2d->detectAndCompute(small, small_mask, cv_keypoints, cv_descriptors);
+    detector.detectAndCompute(small, small_mask, cv_keypoints, cv_descriptors);
     for (cv::KeyPoint& kp : cv_keypoints) {  // pixel centres: (x + 0.5) / scale − 0.5
       kp.pt.x = static_cast<float>((kp.pt.x + 0.5) / scale - 0.5);
       kp.pt.y = static_cast<float>((kp.pt.y + 0.5) / scale - 0.5);
       kp.size = static_cast<float>(kp.size / scale);
     }
   } else {
-    detector_->feature2d->detectAndCompute(image, mask, cv_keypoints, cv_descriptors);
+    detector.detectAndCompute(image, mask, cv_keypoints, cv_descriptors);
   }
   out.detected = cv_keypoints.size();
   if (cv_keypoints.empty() || cv_descriptors.empty()) {

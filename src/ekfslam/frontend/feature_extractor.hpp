@@ -7,6 +7,10 @@
 
 #include <opencv2/core/mat.hpp>
 
+namespace cv {
+class Feature2D;
+}
+
 #include "ekfslam/camera/point_noise.hpp"
 #include "ekfslam/frontend/features.hpp"
 #include "ekfslam/io/frame.hpp"
@@ -37,6 +41,15 @@ struct FeatureConfig {
   /// little: at 640×480 (7-Scenes) it cut VRO from ~80 to ~20 ms per frame at the same
   /// ATE/RPE. SR4000-sized images (176 px) are not touched.
   int detection_max_width = 320;
+  /// [extension] Adaptive detection (docs/method.md): a frame with fewer usable keypoints
+  /// than this is detected again, first at full resolution (when detection_max_width
+  /// downscaled it), then (SIFT) at full resolution with the contrast threshold divided by
+  /// adaptive_contrast_divisor; the pass with the most usable keypoints is kept. 0 = one
+  /// pass (the paper). 50 = the map's target size (SPEC §6): a frame that cannot refill the
+  /// map is a low-texture frame; textured SR4000 frames give 60–90, 7-Scenes' 110–600 at
+  /// 320 px, so only frames short of texture pay for a second pass.
+  int min_keypoints = 50;
+  double adaptive_contrast_divisor = 4.0;
   /// Detect only where the range is valid and the confidence passes min_confidence_ratio:
   /// keypoints that would be dropped are then never described (the drop counters count
   /// only what the mask could not exclude: sensor points that are invalid, back-projection
@@ -77,6 +90,11 @@ class FeatureExtractor {
 
  private:
   struct Detector;
+  /// One detector run on the (possibly downscaled) detector image, filtered and
+  /// back-projected.
+  FrameFeatures extract_pass(const io::Frame& frame, const cv::Mat& image, const cv::Mat& mask,
+                             float confidence_threshold, double scale,
+                             cv::Feature2D& detector) const;
   FeatureConfig config_;
   std::unique_ptr<Detector> detector_;
 };

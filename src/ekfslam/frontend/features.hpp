@@ -76,6 +76,7 @@ struct FrameFeatures {
   std::size_t dropped_invalid_range = 0;   ///< no valid 3-D point under the keypoint
   std::size_t dropped_low_confidence = 0;  ///< confidence below the threshold (SPEC §2.2)
   std::size_t dropped_depth_edge = 0;      ///< on a depth discontinuity (depth_edge.hpp)
+  int detection_passes = 0;  ///< detector runs (FeatureConfig::min_keypoints: up to 3)
 };
 
 /// Index pairs (previous, current) of matched keypoints.

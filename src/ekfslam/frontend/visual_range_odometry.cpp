@@ -58,6 +58,8 @@ void validate(const VroConfig& c) {
                  c.failure_sigma_rotation);
   require_config(c.matching.ratio > 0.0 && c.matching.ratio <= 1.0, "matching.ratio", "in (0, 1]",
                  c.matching.ratio);
+  require_config(c.retry_ratio >= 0.0 && c.retry_ratio <= 1.0, "vro.retry_ratio",
+                 "in [0, 1] (0 = no retry)", c.retry_ratio);
 }
 
 const char* to_string(VroStatus status) {
@@ -90,6 +92,7 @@ VisualRangeOdometry::VisualRangeOdometry(const VroConfig& config)
 void VisualRangeOdometry::reset() {
   has_previous_ = false;
   current_is_next_ = false;
+  has_last_motion_ = false;
   previous_ = FrameFeatures{};
   current_ = FrameFeatures{};
 }
@@ -138,10 +141,37 @@ VroResult VisualRangeOdometry::process_features(FrameFeatures features, core::Ra
     return failure(VroStatus::frozen_frame, result);
   }
 
+  VroResult fitted = match_and_fit(config_.matching, rng, result);
+  const bool retryable =
+      fitted.status == VroStatus::too_few_matches || fitted.status == VroStatus::too_few_inliers;
+  if (retryable && config_.retry_ratio > config_.matching.ratio) {
+    MatchConfig relaxed = config_.matching;
+    relaxed.ratio = config_.retry_ratio;
+    VroResult retry = match_and_fit(relaxed, rng, result);
+    retry.retried = true;
+    retry.timing.matching_ms += fitted.timing.matching_ms;
+    retry.timing.ransac_ms += fitted.timing.ransac_ms;
+    return with_failure_motion(std::move(retry));
+  }
+  return with_failure_motion(std::move(fitted));
+}
+
+VroResult VisualRangeOdometry::with_failure_motion(VroResult result) {
+  if (result.ok()) {
+    last_motion_ = result.T_prev_cur;
+    has_last_motion_ = true;
+  } else if (config_.failure_motion == FailureMotion::constant_velocity && has_last_motion_) {
+    result.T_prev_cur = last_motion_;  // the frame becomes the reference, having moved on
+  }
+  return result;
+}
+
+VroResult VisualRangeOdometry::match_and_fit(const MatchConfig& matching, core::RandomSource& rng,
+                                             VroResult result) const {
   // SPEC §2.3: match k−1 ↔ k.
   auto t0 = core::now();
   const std::vector<Match> matches =
-      match_descriptors(previous_.descriptors, current_.descriptors, config_.matching);
+      match_descriptors(previous_.descriptors, current_.descriptors, matching);
   result.timing.matching_ms = core::ms_since(t0);
   result.matches = matches.size();
   if (matches.size() < config_.ransac.min_inliers) {

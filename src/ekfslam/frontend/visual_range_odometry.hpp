@@ -1,7 +1,8 @@
 #pragma once
 // Visual-range odometry (SPEC §2): the pose change between consecutive frames from SIFT
 // (or ORB) matches on the intensity images and the 3-D points under them, with its
-// bootstrap covariance. Failures are values (SPEC §8): zero motion with a large covariance.
+// bootstrap covariance. Failures are values (SPEC §8): zero motion (or the last good one,
+// VroConfig::failure_motion) with a large covariance.
 
 #include <cstddef>
 #include <optional>
@@ -23,6 +24,13 @@ enum class VroFit {
   anisotropic,  ///< Horn, then Gauss–Newton on the points' ray-aligned noise (beyond the paper)
 };
 
+/// The motion of a failed step whose frame becomes the reference (too few matches or
+/// inliers, a degenerate fit, no covariance).
+enum class FailureMotion {
+  zero,               ///< no motion (SPEC §8)
+  constant_velocity,  ///< the last good step's motion again (docs/method.md)
+};
+
 struct VroConfig {
   VroFit fit = VroFit::horn;
   FeatureConfig features;
@@ -33,6 +41,15 @@ struct VroConfig {
   /// standard deviations of Δr [m] and of each component of Δq.
   double failure_sigma_translation_m = 0.5;
   double failure_sigma_rotation = 0.2;
+  /// [extension] The failed step's motion (its covariance is the failure covariance either
+  /// way). A frame with too few keypoints or a frozen one stays zero motion: the next step
+  /// spans it from the kept reference.
+  FailureMotion failure_motion = FailureMotion::constant_velocity;
+  /// [extension] Recovery (docs/method.md): when the matches of SPEC §2.3 are too few or
+  /// RANSAC finds too few inliers, match again with Lowe's ratio relaxed to this (the mutual
+  /// check kept) and run RANSAC on those; the 3-D RANSAC's min_inliers verifies what the
+  /// looser ratio test no longer does. 0 (or ≤ matching.ratio) = no retry (the paper).
+  double retry_ratio = 0.95;
 };
 
 /// Throws ConfigError naming the field when a value is out of range.
@@ -61,7 +78,8 @@ struct VroTiming {
 
 struct VroResult {
   VroStatus status = VroStatus::first_frame;
-  /// The pose of camera k in camera k−1's frame (SPEC §2.5); identity when not ok.
+  /// The pose of camera k in camera k−1's frame (SPEC §2.5); when not ok, identity or the
+  /// last good step's (VroConfig::failure_motion).
   core::Pose T_prev_cur;
   /// 7×7 covariance over [Δr, Δq] (SPEC §2.6); the failure covariance when not ok.
   Mat7 covariance = Mat7::Zero();
@@ -69,6 +87,7 @@ struct VroResult {
   std::size_t matches = 0;     ///< descriptor matches k−1 ↔ k
   std::size_t inliers = 0;     ///< RANSAC inliers
   std::size_t iterations = 0;  ///< RANSAC hypotheses
+  bool retried = false;        ///< matched again with VroConfig::retry_ratio
   /// The inlier matches (indices into previous_features() / current_features()).
   std::vector<Match> inlier_matches;
   VroTiming timing;
@@ -109,6 +128,12 @@ class VisualRangeOdometry {
  private:
   /// `result` with the failure status, zero motion and the failure covariance.
   VroResult failure(VroStatus status, VroResult result) const;
+  /// The failure motion of VroConfig::failure_motion on a failed `result`; an ok one is
+  /// remembered as the last good motion.
+  VroResult with_failure_motion(VroResult result);
+  /// SPEC §2.3–2.6 on previous_ ↔ current_ with `matching`, from `result` (keypoints set).
+  VroResult match_and_fit(const MatchConfig& matching, core::RandomSource& rng,
+                          VroResult result) const;
 
   VroConfig config_;
   FeatureExtractor extractor_;
@@ -116,6 +141,8 @@ class VisualRangeOdometry {
   FrameFeatures current_;
   bool has_previous_ = false;     ///< previous_ holds a reference frame
   bool current_is_next_ = false;  ///< the next call takes current_ as its reference
+  core::Pose last_motion_;        ///< T_prev_cur of the last ok step
+  bool has_last_motion_ = false;
 };
 
 }  // namespace ekfslam::frontend

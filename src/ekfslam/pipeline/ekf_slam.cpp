@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "ekfslam/core/chi_square.hpp"
+#include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/filter/range_update.hpp"
 #include "ekfslam/filter/state_operations.hpp"
@@ -65,6 +67,10 @@ EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlam
       with_reset_(with_reset),
       T_world_cam0_(T_world_cam0) {
   filter::validate(config_.map);
+  require_config(
+      config_.odometry_check_probability > 0.0 && config_.odometry_check_probability < 1.0,
+      "ekf.odometry_check_probability", "in (0, 1)", config_.odometry_check_probability);
+  odometry_gate_ = core::chi_square_quantile(config_.odometry_check_probability, 6.0);
 }
 
 StepResult EkfSlamEstimator::process(const io::Frame& frame) {
@@ -102,19 +108,35 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
     // flagged: vro_failed, vro_status frozen_frame.)
   } else {
     const core::Pose T_world_previous = state_.T_world_cam();  // x̂_{k−1|k−1}: resets start here
+    const ProcessStart previous{T_world_previous, world_pose_covariance_};
+    const OdometryChain odometry_previous = odometry_;  // the chain at k−1
     if (vro.failed()) {
       reset_pending_ = with_reset_;  // SPEC §8: ekf-fr starts anew at the next good frame
     }
     if (reset_pending_ && vro.ok()) {
-      inliers = reset_and_rerun(camera, vro, T_world_previous, icm, diag);
+      inliers = reset_and_rerun(camera, vro, previous, icm, diag);
       diag.reset_reason = "vro_failure";
       reset_pending_ = false;
     } else {
       remove_obsolete_features(diag);                                     // SPEC §6
       inliers = filter_step(camera, vro, icm, diag);                      // SPEC §4.B–E
       if (with_reset_ && vro.ok() && !test_consistency(inliers, diag)) {  // SPEC §4.F, §5
-        inliers = reset_and_rerun(camera, vro, T_world_previous, icm, diag);
+        inliers = reset_and_rerun(camera, vro, previous, icm, diag);
         diag.reset_reason = "consistency";
+      } else if (with_reset_ && config_.odometry_check && !agrees_with_odometry(diag)) {
+        // Beyond the paper: the map moved the pose further than the odometry supports. The
+        // new process starts where the odometry puts step k−1.
+        const ProcessStart odometry_start{
+            odometry_previous.pose(),
+            world_covariance_.of(odometry_previous.pose(), odometry_previous.covariance())};
+        if (vro.ok()) {
+          inliers = reset_and_rerun(camera, vro, odometry_start, icm, diag);
+        } else {
+          hold_at(camera, odometry_start, vro, diag);
+          icm = {};
+          inliers.clear();
+        }
+        diag.reset_reason = "odometry";
       }
     }
     if (restart_if_unhealthy(camera, vro, T_world_previous, diag)) {  // SPEC §8
@@ -150,6 +172,7 @@ void EkfSlamEstimator::start_process(const core::Pose& T_world_cam, const Mat7& 
                                      const std::vector<std::size_t>& candidates,
                                      const camera::PinholeCamera& camera, FilterDiagnostics& diag) {
   state_ = filter::make_initial_state(T_world_cam, P_pose, state_.next_feature_id);
+  odometry_.restart(T_world_cam, P_pose);
   map_descriptors_ =
       frontend::Descriptors(features.descriptors.kind(), features.descriptors.dimension());
   initialize_features(features, candidates, camera, diag);
@@ -203,6 +226,7 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
   auto t = core::now();
   // SPEC §4.B: prediction and individually compatible matches.
   filter::predict(state_, vro.T_prev_cur, vro.covariance);
+  odometry_.advance(vro.T_prev_cur, vro.covariance);
   icm = filter::find_individually_compatible_matches(
       state_, map_descriptors_, vro_.current_features(), camera, config_.icm, config_.update);
   // SPEC §6: every feature counts one more step out of view, and those predicted visible
@@ -217,7 +241,8 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
   diag.icms = icm.matches.size();
   diag.predict_match_ms += core::ms_since(t);
   if (icm.matches.size() < config_.min_icms_for_update) {
-    return {};  // too few matches to verify (EkfSlamConfig::min_icms_for_update): no update
+    diag.update = UpdateOutcome::too_few_icms;  // none of them can be verified: no update
+    return {};
   }
   t = core::now();
 
@@ -226,16 +251,29 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
       state_, icm.matches, camera, config_.ransac, config_.update, rng_);
   diag.hypotheses = ransac.hypotheses;
   diag.ransac_ms += core::ms_since(t);
+  if (ransac.low_innovation_inliers.size() < config_.min_liis_for_update) {
+    diag.update = UpdateOutcome::no_consensus;  // unverified matches move nothing
+    return {};
+  }
   t = core::now();
 
   // SPEC §4.D: partial update 1 with the LIIs.
   std::vector<filter::Observation> observations;
   filter::to_observations(icm.matches, ransac.low_innovation_inliers, observations);
   std::vector<std::size_t> inliers;
-  if (filter::update(state_, observations, camera, config_.update).ok()) {
+  const bool lii_update = filter::update(state_, observations, camera, config_.update).ok();
+  if (lii_update) {
     inliers = ransac.low_innovation_inliers;
   }
   diag.liis = inliers.size();
+  // With no consensus (min_liis_for_update 0 lets one through) or a failed update the HIIs
+  // would be gated against the bare prior: only the literal reading of SPEC §4.E does that.
+  if (!lii_update && config_.min_liis_for_update > 0) {
+    diag.update = UpdateOutcome::update_failed;
+    diag.update_ms += core::ms_since(t);
+    return {};
+  }
+  diag.update = lii_update ? UpdateOutcome::updated : UpdateOutcome::update_failed;
 
   // SPEC §4.E: partial update 2 with the high-innovation inliers.
   const std::vector<std::size_t> hii = filter::find_high_innovation_inliers(
@@ -284,6 +322,20 @@ void EkfSlamEstimator::observe_inlier_ranges(const filter::IndividualCompatibili
   }
 }
 
+bool EkfSlamEstimator::agrees_with_odometry(FilterDiagnostics& diag) const {
+  diag.odometry_d2 =
+      odometry_.squared_distance(state_.T_world_cam(), state_.P.topLeftCorner<7, 7>());
+  return diag.odometry_d2 < odometry_gate_;
+}
+
+void EkfSlamEstimator::hold_at(const camera::PinholeCamera& camera, const ProcessStart& start,
+                               const frontend::VroResult& vro, FilterDiagnostics& diag) {
+  diag.features_removed += state_.feature_count();
+  world_covariance_.anchor(start.T_world_cam, start.world_covariance);
+  start_process(start.T_world_cam, vro.covariance, vro_.current_features(), {}, camera, diag);
+  diag.reset = true;
+}
+
 bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_features,
                                         FilterDiagnostics& diag) {
   const auto t = core::now();
@@ -300,9 +352,8 @@ bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_f
 }
 
 std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
-    const camera::PinholeCamera& camera, const frontend::VroResult& vro,
-    const core::Pose& T_world_previous, filter::IndividualCompatibilityResult& icm,
-    FilterDiagnostics& diag) {
+    const camera::PinholeCamera& camera, const frontend::VroResult& vro, const ProcessStart& start,
+    filter::IndividualCompatibilityResult& icm, FilterDiagnostics& diag) {
   // SPEC §5: a new process from x̂_{k−1|k−1}: the pose is kept, P holds the VRO pose-change
   // variances between k−1 and k, the map is re-initialized from frame k−1's VRO inliers.
   Mat7 P_pose = Mat7::Zero();
@@ -323,8 +374,8 @@ std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
   diag.ransac_ms = before.ransac_ms;
   diag.update_ms = before.update_ms;
   diag.consistency_ms = before.consistency_ms;
-  world_covariance_.anchor(T_world_previous, world_pose_covariance_);
-  start_process(T_world_previous, P_pose, vro_.previous_features(), candidates, camera, diag);
+  world_covariance_.anchor(start.T_world_cam, start.world_covariance);
+  start_process(start.T_world_cam, P_pose, vro_.previous_features(), candidates, camera, diag);
   diag.reset = true;
   return filter_step(camera, vro, icm, diag);  // step k again, in the new process
 }

@@ -17,6 +17,7 @@
 #include "ekfslam/filter/map_management.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
+#include "ekfslam/pipeline/odometry_check.hpp"
 #include "ekfslam/pipeline/world_pose_covariance.hpp"
 
 namespace ekfslam::pipeline {
@@ -36,6 +37,20 @@ struct EkfSlamConfig {
   /// regions span the image. 0 keeps SPEC §4.E's literal reading (every ICM gated as an HII
   /// against the prior).
   std::size_t min_icms_for_update = 3;
+  /// [choice] No update from unverified matches (docs/method.md): a step whose in-filter
+  /// RANSAC finds fewer LIIs — its 3-point sample and too few other ICMs that agree with it —
+  /// is prediction only, and the HII rescue (SPEC §4.E) runs only after partial update 1
+  /// with such a consensus, never against the bare prior. 0 keeps SPEC §4.D–E's literal
+  /// reading (every ICM gated as an HII against the prior when RANSAC finds nothing).
+  std::size_t min_liis_for_update = 5;
+  /// [extension] ekf-fr's self-check against its odometry (odometry_check.hpp): after the
+  /// step, when the pose and the VRO chain since the process started disagree beyond
+  /// χ²₆(odometry_check_probability) of their joint covariance, the filter is reset at the
+  /// chain's pose (reset_reason "odometry"). Off by default: on 7-Scenes VRO's covariance is
+  /// overconfident and the check replaced the filter's better pose by VRO's
+  /// (docs/method.md); false keeps the paper's NIS test alone.
+  bool odometry_check = false;
+  double odometry_check_probability = 0.999;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
@@ -57,6 +72,12 @@ class EkfSlamEstimator : public Estimator {
                               const camera::PinholeCamera& camera);
 
  private:
+  /// Where a new process starts (a reset): a pose and its world covariance.
+  struct ProcessStart {
+    core::Pose T_world_cam;
+    Mat7 world_covariance;
+  };
+
   // SPEC §3, §5: a new filter process at T_world_cam with pose covariance P_pose, its map
   // initialized from `features` (the keypoints listed in `candidates`).
   void start_process(const core::Pose& T_world_cam, const Mat7& P_pose,
@@ -81,12 +102,19 @@ class EkfSlamEstimator : public Estimator {
   // Beyond the paper: the range update of the step's inliers (indices into icm.matches).
   void observe_inlier_ranges(const filter::IndividualCompatibilityResult& icm,
                              const std::vector<std::size_t>& inliers, FilterDiagnostics& diag);
+  // Beyond the paper: whether the pose agrees with the process's VRO chain.
+  bool agrees_with_odometry(FilterDiagnostics& diag) const;
+  // A VRO failure whose update the odometry check rejects: a new process at `start`, no
+  // map (the next good frame resets from there).
+  void hold_at(const camera::PinholeCamera& camera, const ProcessStart& start,
+               const frontend::VroResult& vro, FilterDiagnostics& diag);
   // SPEC §5: the consistency test of the step's inliers; false = reset.
   bool test_consistency(const std::vector<std::size_t>& inlier_features, FilterDiagnostics& diag);
-  // SPEC §5 reset: a new process from step k−1, then step k again; returns its inliers.
+  // SPEC §5 reset: a new process from step k−1 (`start`: x̂_{k−1|k−1}, or the odometry's
+  // pose at k−1), then step k again; returns its inliers.
   std::vector<std::size_t> reset_and_rerun(const camera::PinholeCamera& camera,
                                            const frontend::VroResult& vro,
-                                           const core::Pose& T_world_previous,
+                                           const ProcessStart& start,
                                            filter::IndividualCompatibilityResult& icm,
                                            FilterDiagnostics& diag);
   // SPEC §8: a covariance that is not positive definite or a NaN forces a new process at
@@ -111,6 +139,8 @@ class EkfSlamEstimator : public Estimator {
   /// reported pose: StepResult::pose_covariance carries the drift before the last reset.
   WorldPoseCovariance world_covariance_;
   Mat7 world_pose_covariance_ = Mat7::Zero();
+  OdometryChain odometry_;      ///< VRO since the current process started
+  double odometry_gate_ = 0.0;  ///< χ²₆(odometry_check_probability)
 };
 
 }  // namespace ekfslam::pipeline

@@ -4,6 +4,22 @@
 
 namespace ekfslam::pipeline {
 
+const char* to_string(UpdateOutcome outcome) {
+  switch (outcome) {
+    case UpdateOutcome::none:
+      return "none";
+    case UpdateOutcome::updated:
+      return "updated";
+    case UpdateOutcome::too_few_icms:
+      return "too_few_icms";
+    case UpdateOutcome::no_consensus:
+      return "no_consensus";
+    case UpdateOutcome::update_failed:
+      return "update_failed";
+  }
+  return "unknown";
+}
+
 double StepResult::total_ms() const {
   double total = 0.0;
   for (const auto& [stage, ms] : ms_per_stage) {
@@ -22,7 +38,9 @@ StepResult step_from_vro(double timestamp, const frontend::VroResult& vro,
   step.timestamp = timestamp;
   step.vro_failed = vro.failed();
   step.vro_status = frontend::to_string(vro.status);
+  step.vro_retried = vro.retried;
   step.keypoints = vro.keypoints;
+  step.detection_passes = current.detection_passes;
   step.matches = vro.matches;
   step.inliers = vro.inliers;
   step.ms_per_stage = {{"features", vro.timing.features_ms},

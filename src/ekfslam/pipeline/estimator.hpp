@@ -37,6 +37,18 @@ struct FeatureRecord {
   Mat2 S = Mat2::Zero();
 };
 
+/// What became of the step's map update (SPEC §4.C–E).
+enum class UpdateOutcome {
+  none,           ///< no search this step (the first frame, a repeated frame)
+  updated,        ///< partial update 1 with the LIIs, then the HII rescue
+  too_few_icms,   ///< fewer ICMs than EkfSlamConfig::min_icms_for_update: prediction only
+  no_consensus,   ///< fewer LIIs than EkfSlamConfig::min_liis_for_update: prediction only
+  update_failed,  ///< partial update 1 failed numerically: prediction only
+};
+
+/// "none", "updated", "too_few_icms", "no_consensus", "update_failed".
+const char* to_string(UpdateOutcome outcome);
+
 /// What an EKF step did (SPEC §4–§6), for the run log and the visualization.
 struct FilterDiagnostics {
   std::size_t map_size = 0;           ///< features after the step
@@ -45,9 +57,13 @@ struct FilterDiagnostics {
   std::size_t liis = 0;               ///< low-innovation inliers (§4.C)
   std::size_t hiis = 0;               ///< high-innovation inliers (§4.E)
   std::size_t hypotheses = 0;         ///< in-filter RANSAC hypotheses
-  std::size_t range_updates = 0;      ///< inliers whose range updated the filter (observe_range)
-  std::size_t range_rejected = 0;     ///< inliers whose range failed its gate (observe_range)
-  double range_nis_sum = 0.0;         ///< Σ ν²/S of the ranges used (observe_range)
+  UpdateOutcome update = UpdateOutcome::none;
+  /// d² of the pose against the VRO chain of the process (odometry_check.hpp), after the
+  /// step's updates; 0 when not checked.
+  double odometry_d2 = 0.0;
+  std::size_t range_updates = 0;   ///< inliers whose range updated the filter (observe_range)
+  std::size_t range_rejected = 0;  ///< inliers whose range failed its gate (observe_range)
+  double range_nis_sum = 0.0;      ///< Σ ν²/S of the ranges used (observe_range)
   std::size_t features_added = 0;
   std::size_t features_removed = 0;
   // SPEC §5
@@ -55,7 +71,8 @@ struct FilterDiagnostics {
   std::size_t stable_features = 0;
   double pass_ratio = 1.0;
   bool reset = false;
-  std::string reset_reason;        ///< "consistency", "vro_failure", "covariance", "non_finite"
+  /// "consistency", "vro_failure", "odometry", "covariance", "non_finite"
+  std::string reset_reason;
   std::vector<double> stable_nis;  ///< time-averaged NIS of each stable feature
   bool covariance_repaired = false;
   // Milliseconds per filter stage (summed over a reset's rerun).
@@ -79,7 +96,9 @@ struct StepResult {
   // Visual-range odometry of this step.
   bool vro_failed = false;
   std::string vro_status;
+  bool vro_retried = false;  ///< VRO matched again with the relaxed ratio (VroConfig::retry_ratio)
   std::size_t keypoints = 0;
+  int detection_passes = 0;  ///< feature detector runs (FeatureConfig::min_keypoints)
   std::size_t matches = 0;
   std::size_t inliers = 0;
   StageTimes ms_per_stage;

@@ -26,10 +26,12 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
   j["index"] = frame_index;
   j["timestamp"] = step.timestamp;
   j["keypoints"] = step.keypoints;
+  j["detection_passes"] = step.detection_passes;
   j["matches"] = step.matches;
   j["inliers"] = step.inliers;
   j["vro_status"] = step.vro_status;
   j["vro_failed"] = step.vro_failed;
+  j["vro_retried"] = step.vro_retried;
   j["frames_dropped"] = step.frames_dropped;
   j["ms_per_stage"] = stage_times_to_json(step.ms_per_stage);
   j["ms_total"] = step.total_ms();
@@ -49,6 +51,8 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
     j["liis"] = f.liis;
     j["hiis"] = f.hiis;
     j["ransac_hypotheses"] = f.hypotheses;
+    j["update"] = to_string(f.update);
+    j["odometry_d2"] = f.odometry_d2;
     if (f.range_updates > 0 || f.range_rejected > 0) {  // only with ekf.observe_range
       j["range_updates"] = f.range_updates;
       j["range_rejected"] = f.range_rejected;

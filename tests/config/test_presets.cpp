@@ -1,0 +1,49 @@
+// The presets in config/: each parses, and paper.yaml switches every extension beyond the
+// paper off (docs/method.md).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "ekfslam/config/config.hpp"
+
+namespace ekfslam::config {
+namespace {
+
+const std::filesystem::path kConfigDir = EKFSLAM_CONFIG_DIR;
+
+TEST(Presets, EveryPresetParses) {
+  std::size_t presets = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kConfigDir)) {
+    if (entry.path().extension() == ".yaml") {
+      EXPECT_NO_THROW(load_config(entry.path())) << entry.path();
+      ++presets;
+    }
+  }
+  EXPECT_GE(presets, 2u);
+}
+
+TEST(Presets, PaperSwitchesEveryExtensionOff) {
+  const Config defaults;
+  const Config paper = load_config(kConfigDir / "paper.yaml");
+  const frontend::VroConfig& vro = paper.method.vro;
+  const pipeline::EkfSlamConfig& ekf = paper.method.ekf;
+  EXPECT_EQ(vro.features.detection_max_width, 0);
+  EXPECT_EQ(vro.features.min_keypoints, 0);
+  EXPECT_EQ(vro.features.depth_edge_radius_px, 0);
+  EXPECT_EQ(vro.retry_ratio, 0.0);
+  EXPECT_EQ(vro.failure_motion, frontend::FailureMotion::zero);
+  EXPECT_EQ(vro.fit, frontend::VroFit::horn);
+  EXPECT_EQ(ekf.min_icms_for_update, 0u);
+  EXPECT_EQ(ekf.min_liis_for_update, 0u);
+  EXPECT_FALSE(ekf.odometry_check);  // (off by default too)
+  EXPECT_FALSE(ekf.observe_range);
+  EXPECT_EQ(ekf.consistency.bounds, filter::ConsistencyBounds::paper);
+  // The paper's parameters themselves are the defaults.
+  EXPECT_EQ(ekf.update.pixel_sigma_px, defaults.method.ekf.update.pixel_sigma_px);
+  EXPECT_EQ(ekf.ransac.hii_gate_probability, defaults.method.ekf.ransac.hii_gate_probability);
+  EXPECT_EQ(vro.matching.ratio, defaults.method.vro.matching.ratio);
+}
+
+}  // namespace
+}  // namespace ekfslam::config
