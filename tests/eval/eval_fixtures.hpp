@@ -26,6 +26,14 @@ inline io::StampedPose stamped(double timestamp, const core::Pose& T_world_cam) 
   return {timestamp, T_world_cam};
 }
 
+/// The 6×6 pose covariance diag(σ_p² I₃, σ_θ² I₃) in the minimal coordinates [δr; δθ].
+inline Mat6 diagonal_covariance(double sigma_position_m, double sigma_rotation_rad) {
+  Mat6 C = Mat6::Zero();
+  C.diagonal() << Vec3::Constant(sigma_position_m * sigma_position_m),
+      Vec3::Constant(sigma_rotation_rad * sigma_rotation_rad);
+  return C;
+}
+
 /// Stamps only, every pose at the origin.
 inline io::Trajectory at_stamps(const std::vector<double>& stamps) {
   io::Trajectory trajectory;

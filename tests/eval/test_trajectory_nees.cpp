@@ -14,15 +14,9 @@
 namespace ekfslam::eval {
 namespace {
 
+using test::diagonal_covariance;
 using test::make_pose;
 using test::stamped;
-
-Mat6 diagonal(double sigma_position_m, double sigma_rotation_rad) {
-  Mat6 C = Mat6::Zero();
-  C.diagonal() << Vec3::Constant(sigma_position_m * sigma_position_m),
-      Vec3::Constant(sigma_rotation_rad * sigma_rotation_rad);
-  return C;
-}
 
 // Four poses; the estimate is off by (k cm in x, 0.01·k rad about z) at pose k, and every
 // covariance is diag(1 cm², 0.01² rad²): position NEES k², rotation NEES k², pose NEES 2k².
@@ -39,7 +33,7 @@ struct Fixture {
       core::Pose estimate = core::compose(truth, make_pose(Vec3::Zero(), Vec3(0, 0, -0.01 * k)));
       estimate.t = truth.t - Vec3(0.01 * k, 0.0, 0.0);
       est.push_back(stamped(t + 0.001, estimate));
-      covariances.push_back({t + 0.001, diagonal(0.01, 0.01)});
+      covariances.push_back({t + 0.001, diagonal_covariance(0.01, 0.01)});
     }
   }
 };

@@ -19,30 +19,6 @@ namespace {
 
 constexpr double kSameStampS = 1e-6;
 
-/// For every pose of `est`, the index of its covariance in `covariances`, if any.
-std::vector<std::optional<std::size_t>> covariance_of_each_pose(
-    const io::Trajectory& est, const io::PoseCovariances& covariances) {
-  std::vector<std::size_t> order(est.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    order[i] = i;
-  }
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return est[a].timestamp < est[b].timestamp; });
-  std::vector<std::optional<std::size_t>> of_pose(est.size());
-  for (std::size_t c = 0; c < covariances.size(); ++c) {
-    const double t = covariances[c].timestamp;
-    const auto it = std::lower_bound(order.begin(), order.end(), t - kSameStampS,
-                                     [&](std::size_t i, double v) { return est[i].timestamp < v; });
-    if (it == order.end() || std::abs(est[*it].timestamp - t) >= kSameStampS) {
-      throw InputError("the pose covariance at t = " + std::to_string(t) +
-                       " s has no pose in the estimated trajectory: give the "
-                       "pose_covariance.txt written with that trajectory");
-    }
-    of_pose[*it] = c;
-  }
-  return of_pose;
-}
-
 /// eᵀ Σ⁻¹ e, or nullopt when Σ is not positive definite.
 template <int N>
 std::optional<double> mahalanobis(const Eigen::Matrix<double, N, 1>& e,
@@ -80,6 +56,29 @@ nlohmann::json to_json(const NeesStats& s) {
 }
 
 }  // namespace
+
+std::vector<std::optional<std::size_t>> covariance_of_each_pose(
+    const io::Trajectory& est, const io::PoseCovariances& covariances) {
+  std::vector<std::size_t> order(est.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    order[i] = i;
+  }
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return est[a].timestamp < est[b].timestamp; });
+  std::vector<std::optional<std::size_t>> of_pose(est.size());
+  for (std::size_t c = 0; c < covariances.size(); ++c) {
+    const double t = covariances[c].timestamp;
+    const auto it = std::lower_bound(order.begin(), order.end(), t - kSameStampS,
+                                     [&](std::size_t i, double v) { return est[i].timestamp < v; });
+    if (it == order.end() || std::abs(est[*it].timestamp - t) >= kSameStampS) {
+      throw InputError("the pose covariance at t = " + std::to_string(t) +
+                       " s has no pose in the estimated trajectory: give the "
+                       "pose_covariance.txt written with that trajectory");
+    }
+    of_pose[*it] = c;
+  }
+  return of_pose;
+}
 
 PoseNeesSamples pose_nees_samples(const io::Trajectory& gt, const io::Trajectory& est,
                                   const io::PoseCovariances& covariances, double max_dt_s) {

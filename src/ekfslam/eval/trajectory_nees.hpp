@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <vector>
 
 #include "ekfslam/io/pose_covariance_file.hpp"
@@ -47,6 +48,12 @@ struct PoseNeesSamples {
   std::vector<PoseNeesSample> samples;  ///< in ground-truth order
   std::size_t skipped = 0;              ///< associated poses whose covariance is not PD
 };
+
+/// For every pose of `est`, the index of its covariance in `covariances`, if any. Throws
+/// InputError when a covariance's timestamp matches no pose of `est` (|dt| < 1 µs: the file
+/// belongs to another run).
+std::vector<std::optional<std::size_t>> covariance_of_each_pose(
+    const io::Trajectory& est, const io::PoseCovariances& covariances);
 
 /// The NEES of every associated pose with a positive-definite covariance, and the number of
 /// those whose covariance is not. Throws InputError when a covariance's timestamp matches no
