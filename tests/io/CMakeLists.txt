@@ -6,6 +6,7 @@ ekfslam_add_test(test_io
     test_camera_yaml.cpp
     test_open_dataset.cpp
     test_tum_dataset.cpp
+    test_tum_subsequence.cpp
     test_tof_folder.cpp
     test_sr4000.cpp
     test_real_data.cpp

@@ -9,6 +9,7 @@ ekfslam_add_module(io
     dataset.cpp
     tum_lists.cpp
     tum_dataset.cpp
+    tum_subsequence.cpp
     tof_frame_list.cpp
     tof_folder_dataset.cpp
     tof_folder_writer.cpp

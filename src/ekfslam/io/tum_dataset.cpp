@@ -53,7 +53,9 @@ camera::CameraIntrinsics make_intrinsics(double fx, double fy, double cx, double
   return intrinsics;
 }
 
-std::vector<ImagePair> read_pairs(const fs::path& root) {
+}  // namespace
+
+std::vector<ImagePair> read_tum_pairs(const fs::path& root) {
   std::error_code ec;
   for (const char* name : {"rgb.txt", "depth.txt"}) {
     if (!fs::is_regular_file(root / name, ec)) {
@@ -79,8 +81,6 @@ std::vector<ImagePair> read_pairs(const fs::path& root) {
   return pairs;
 }
 
-}  // namespace
-
 std::optional<PublishedIntrinsics> tum_published_intrinsics(const std::string& folder_name) {
   // https://cvg.cit.tum.de/data/datasets/rgbd-dataset/file_formats (colour camera, ROS
   // default distortion order d0..d4 = k1 k2 p1 p2 k3).
@@ -102,7 +102,7 @@ std::optional<PublishedIntrinsics> tum_published_intrinsics(const std::string& f
 }
 
 std::unique_ptr<Dataset> open_tum_dataset(const fs::path& root, const DatasetOptions& options) {
-  std::vector<ImagePair> pairs = read_pairs(root);
+  std::vector<ImagePair> pairs = read_tum_pairs(root);
   const std::optional<CameraYaml> yaml = read_camera_yaml_if_present(root / "camera.yaml");
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(root, ec);

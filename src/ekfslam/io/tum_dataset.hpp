@@ -6,8 +6,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ekfslam/io/dataset.hpp"
+#include "ekfslam/io/tum_lists.hpp"
 
 namespace ekfslam::io {
 
@@ -24,6 +26,11 @@ struct PublishedIntrinsics {
 /// The TUM benchmark's published colour intrinsics for a folder whose name contains
 /// freiburg1, freiburg2 or freiburg3; std::nullopt otherwise.
 std::optional<PublishedIntrinsics> tum_published_intrinsics(const std::string& folder_name);
+
+/// The frames of a TUM folder: associations.txt when it has one, else rgb.txt and depth.txt
+/// paired by timestamp (within kTumMaxTimeDifference). Throws InputError when a list is
+/// missing or malformed, or no frame pairs up.
+std::vector<ImagePair> read_tum_pairs(const std::filesystem::path& root);
 
 /// Opens a TUM RGB-D folder (open_dataset() has checked that it is a folder).
 std::unique_ptr<Dataset> open_tum_dataset(const std::filesystem::path& root,
