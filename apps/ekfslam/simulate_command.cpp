@@ -24,8 +24,10 @@ struct SimulateOptions {
 };
 
 int list_scenarios() {
-  for (const sim::Scenario& s : sim::scenarios()) {
-    std::printf("%-18s %s\n", s.name.c_str(), s.description.c_str());
+  for (const auto* list : {&sim::scenarios(), &sim::stress_scenarios()}) {
+    for (const sim::Scenario& s : *list) {
+      std::printf("%-18s %s\n", s.name.c_str(), s.description.c_str());
+    }
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include "ekfslam/core/error.hpp"
@@ -51,6 +52,39 @@ constexpr double kSoilAlbedo = 0.35, kSoilContrast = 0.75;
 constexpr double kRockAlbedo = 0.5, kRockContrast = 0.5;
 constexpr double kShrubAlbedo = 0.3, kShrubContrast = 0.8;
 
+/// `material` without its texture.
+Material untextured(Material material) {
+  material.contrast = 0.0;
+  return material;
+}
+
+/// The triangles of `mesh` whose centroid lies at x < x_split, and the others (both with all
+/// of its vertices: the same surface, in two parts).
+std::pair<TriangleMesh, TriangleMesh> split_at_x(const TriangleMesh& mesh, double x_split) {
+  std::pair<TriangleMesh, TriangleMesh> parts;
+  parts.first.vertices = parts.second.vertices = mesh.vertices;
+  for (const auto& triangle : mesh.triangles) {
+    const double x = (mesh.vertices[triangle[0]].x() + mesh.vertices[triangle[1]].x() +
+                      mesh.vertices[triangle[2]].x()) /
+                     3.0;
+    (x < x_split ? parts.first : parts.second).triangles.push_back(triangle);
+  }
+  return parts;
+}
+
+/// Adds the box [lo, hi] with `material`, its part at x < x_untextured without texture.
+void add_box(RayScene& scene, const Vec3& lo, const Vec3& hi, const Material& material,
+             double x_untextured) {
+  if (x_untextured <= lo.x()) {
+    scene.add(box_mesh(lo, hi), material);
+  } else if (x_untextured >= hi.x()) {
+    scene.add(box_mesh(lo, hi), untextured(material));
+  } else {
+    scene.add(box_mesh(lo, Vec3(x_untextured, hi.y(), hi.z())), untextured(material));
+    scene.add(box_mesh(Vec3(x_untextured, lo.y(), lo.z()), hi), material);
+  }
+}
+
 void build_indoor(const Scenario& sc, core::RandomSource& rng, World& world) {
   const auto [lo, hi] = world.path.bounds();
   const double margin = 1.6;
@@ -63,16 +97,26 @@ void build_indoor(const Scenario& sc, core::RandomSource& rng, World& world) {
                             rng.uniform(0.1, 0.15), rng.uniform(0.0, std::numbers::pi),
                             sc.roughness * rng.uniform(0.04, 0.1)});
   }
+  // Surfaces at x < x_flat have no texture (none without untextured_fraction).
+  const double x_flat = sc.untextured_fraction > 0.0 ? x0 + sc.untextured_fraction * (x1 - x0)
+                                                     : -std::numeric_limits<double>::infinity();
   const auto elevation = [&](double x, double z) { return world.terrain.elevation(x, z); };
-  world.scene.add(heightfield_mesh(elevation, x0, x1, z0, z1, 0.04),
-                  Material{kFloorAlbedo, kFloorContrast, rng.engine()()});
+  const Material floor{kFloorAlbedo, kFloorContrast, rng.engine()()};
+  if (x_flat <= x0) {
+    world.scene.add(heightfield_mesh(elevation, x0, x1, z0, z1, 0.04), floor);
+  } else {
+    const auto [flat, textured] =
+        split_at_x(heightfield_mesh(elevation, x0, x1, z0, z1, 0.04), x_flat);
+    world.scene.add(flat, untextured(floor));
+    world.scene.add(textured, floor);
+  }
   // Walls 2.5 m high, 10 cm thick.
   const double top = -2.5, t = 0.1;
   const Material wall{kWallAlbedo, kWallContrast, rng.engine()()};
-  world.scene.add(box_mesh(Vec3(x0 - t, top, z0 - t), Vec3(x1 + t, 0.1, z0)), wall);
-  world.scene.add(box_mesh(Vec3(x0 - t, top, z1), Vec3(x1 + t, 0.1, z1 + t)), wall);
-  world.scene.add(box_mesh(Vec3(x0 - t, top, z0), Vec3(x0, 0.1, z1)), wall);
-  world.scene.add(box_mesh(Vec3(x1, top, z0), Vec3(x1 + t, 0.1, z1)), wall);
+  add_box(world.scene, Vec3(x0 - t, top, z0 - t), Vec3(x1 + t, 0.1, z0), wall, x_flat);
+  add_box(world.scene, Vec3(x0 - t, top, z1), Vec3(x1 + t, 0.1, z1 + t), wall, x_flat);
+  add_box(world.scene, Vec3(x0 - t, top, z0), Vec3(x0, 0.1, z1), wall, x_flat);
+  add_box(world.scene, Vec3(x1, top, z0), Vec3(x1 + t, 0.1, z1), wall, x_flat);
   // Furniture-sized boxes away from the path (the robot must not drive through them).
   for (int placed = 0, tries = 0; placed < 10 && tries < 500; ++tries) {
     const double sx = rng.uniform(0.3, 1.0), sz = rng.uniform(0.3, 1.0), sy = rng.uniform(0.4, 1.1);
@@ -81,9 +125,9 @@ void build_indoor(const Scenario& sc, core::RandomSource& rng, World& world) {
       continue;
     }
     const double base = -world.terrain.elevation(cx, cz) + 0.05;
-    world.scene.add(box_mesh(Vec3(cx - 0.5 * sx, base - sy, cz - 0.5 * sz),
-                             Vec3(cx + 0.5 * sx, base, cz + 0.5 * sz)),
-                    Material{rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.7), rng.engine()()});
+    add_box(world.scene, Vec3(cx - 0.5 * sx, base - sy, cz - 0.5 * sz),
+            Vec3(cx + 0.5 * sx, base, cz + 0.5 * sz),
+            Material{rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.7), rng.engine()()}, x_flat);
     ++placed;
   }
 }
@@ -143,13 +187,35 @@ const std::vector<Scenario>& scenarios() {
   return all;
 }
 
+const std::vector<Scenario>& stress_scenarios() {
+  static const std::vector<Scenario> all = [] {
+    Scenario low_texture = scenarios()[6];  // paper-indoor-7: the same room and loop
+    low_texture.name = "stress-lowtexture";
+    low_texture.description =
+        "paper-indoor-7's room and loop, the far 40 % of the room (floor, walls, boxes) "
+        "untextured";
+    low_texture.untextured_fraction = 0.4;
+    Scenario fast_turn = indoor(1, 12.0, 1.0, 1.0, "tight corners");
+    fast_turn.name = "stress-fastturn";
+    fast_turn.description =
+        "indoor loop of 12.00 m with tight corners (a superellipse of exponent 8), sand bags "
+        "under mats";
+    fast_turn.shape.superellipse_exponent = 8.0;
+    fast_turn.scene_seed = 3001;
+    return std::vector<Scenario>{low_texture, fast_turn};
+  }();
+  return all;
+}
+
 const Scenario& find_scenario(const std::string& name) {
   std::string known;
-  for (const Scenario& s : scenarios()) {
-    if (s.name == name) {
-      return s;
+  for (const auto* list : {&scenarios(), &stress_scenarios()}) {
+    for (const Scenario& s : *list) {
+      if (s.name == name) {
+        return s;
+      }
+      known += (known.empty() ? "" : ", ") + s.name;
     }
-    known += (known.empty() ? "" : ", ") + s.name;
   }
   throw ConfigError("unknown scenario '" + name + "' (known: " + known + ")");
 }
