@@ -1,6 +1,8 @@
 // `ekfslam benchmark --suite real --data DIR [--methods LIST] [--runs N] [--jobs J] --out DIR`:
 // runs every method on every sequence found under DIR and writes table.md, table.csv and
 // results.json (src/ekfslam/benchmark/), and report/SEQUENCE.html (src/ekfslam/report/).
+// `--suite paper-table1` simulates the paper's loops; `--suite stress` simulates hard
+// sequences and derives more from the TUM folder --data names (docs/stress.md).
 
 #include <opencv2/core/utility.hpp>
 
@@ -25,7 +27,7 @@ struct BenchmarkOptions {
   std::string suite = "real";
   std::string data;
   std::vector<std::string> methods;
-  std::size_t runs = 0;  // 0: the suite's default (real 3, paper-table1 10)
+  std::size_t runs = 0;  // 0: the suite's default (real and stress 3, paper-table1 10)
   std::size_t jobs = 2;
   std::vector<std::string> scenarios;
   std::size_t frames = 0;
@@ -99,7 +101,10 @@ int run_benchmark(const BenchmarkOptions& opt) {
     options.config = config::load_config(opt.config_file);
   }
   const benchmark::SuiteReport report = benchmark::run_suite(opt.suite, options, print_job);
-  std::printf("\n%s", benchmark::markdown_table(report).c_str());
+  for (const std::string& note : report.notes) {
+    std::printf("note: %s\n", note.c_str());
+  }
+  std::printf("\n%s", benchmark::suite_markdown(report).c_str());
   std::printf("\nwall time %.1f s (%zu jobs on %zu workers)\n", report.wall_s, report.jobs.size(),
               report.options.parallel_jobs);
   for (const auto& file : report.files) {
@@ -126,25 +131,30 @@ Subcommand add_benchmark_command(CLI::App& app) {
       "HTML report per sequence");
   cmd->add_option("--suite", opt->suite,
                   "Suite: real = every dataset found under --data, every method; paper-table1 = "
-                  "the paper's eight loops simulated, vro, ekf, ekf-fr, laid out as its Table I")
+                  "the paper's eight loops simulated, vro, ekf, ekf-fr, laid out as its Table I; "
+                  "stress = low frame rates, low texture, fast turns simulated, and every "
+                  "10th / 20th / degraded frames of the TUM folder --data (if given), every "
+                  "method, with the issue's targets checked")
       ->check(CLI::IsMember(benchmark::suite_names()))
       ->capture_default_str();
-  cmd->add_option("--data", opt->data, "Folder searched for datasets (suite real)");
+  cmd->add_option("--data", opt->data,
+                  "Folder searched for datasets (suite real); the TUM folder the stress suite "
+                  "derives sequences from (optional)");
   cmd->add_option("--methods", opt->methods,
                   "Comma-separated methods (default: all of vro, ekf, ekf-fr, cv-rgbd, cv-icp, "
                   "cv-rgbd-icp, cv-fast-icp)")
       ->delimiter(',');
   cmd->add_option("--runs", opt->runs,
-                  "Runs (seeds 0..N-1) of each method with randomness, default 3 (real) or 10 "
-                  "(paper-table1); baselines run once")
+                  "Runs (seeds 0..N-1) of each method with randomness, default 3 (real, stress) "
+                  "or 10 (paper-table1); baselines run once")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--scenarios", opt->scenarios,
                   "paper-table1: comma-separated scenarios (default all eight; see simulate "
                   "--list)")
       ->delimiter(',');
   cmd->add_option("--frames", opt->frames,
-                  "paper-table1: simulate only the first N frames of each loop (quick checks; "
-                  "no EPEN then)")
+                  "paper-table1, stress: only the first N frames of each sequence (quick "
+                  "checks; no EPEN then)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--jobs", opt->jobs,
                   "Jobs run in parallel, each on one thread (ms/frame stay comparable)")

@@ -1,7 +1,7 @@
 // `ekfslam eval --gt GT --est EST.txt [--cov COV.txt] [--json] [--max-dt S]`: ATE, RPE and
 // EPEN of an estimated trajectory against ground truth (SPEC §9, docs/metrics.md), and with
-// --cov the NEES of its poses; GT is a TUM file or a dataset folder with ground truth.
-// Without --gt, the loop-closure EPEN of the estimate alone (the paper's definition).
+// --cov the NEES of its poses and its jumps; GT is a TUM file or a dataset folder with ground
+// truth. Without --gt, the loop-closure EPEN of the estimate alone (the paper's definition).
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/eval/jump_count.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
 #include "ekfslam/eval/trajectory_nees.hpp"
 #include "ekfslam/io/dataset.hpp"
@@ -103,6 +104,14 @@ void print_nees(const eval::TrajectoryNees& n) {
   print_nees_line("NEES rotation:", n.rotation);
 }
 
+void print_jumps(const eval::JumpCount& j) {
+  std::printf(
+      "%-17s %zu of %zu steps (%zu translation, %zu rotation) move more than the truth by > %g "
+      "sigma; largest excess %.1f sigma (translation), %.1f sigma (rotation)\n",
+      "jumps:", j.jumps, j.steps, j.translation_jumps, j.rotation_jumps, j.sigmas,
+      j.max_translation_excess, j.max_rotation_excess);
+}
+
 /// The ground truth of --gt: a TUM trajectory file, or the ground truth of a dataset folder.
 io::Trajectory read_ground_truth(const std::string& gt) {
   std::error_code ec;
@@ -141,13 +150,17 @@ int run_eval(const EvalCommandOptions& opt) {
   options.max_dt_s = opt.max_dt_s;
   const eval::TrajectoryMetrics m = eval::evaluate_trajectory(gt, est, options);
   std::optional<eval::TrajectoryNees> nees;
+  std::optional<eval::JumpCount> jumps;
   if (!opt.cov_file.empty()) {
-    nees = eval::evaluate_nees(gt, est, io::read_pose_covariances(opt.cov_file), opt.max_dt_s);
+    const io::PoseCovariances covariances = io::read_pose_covariances(opt.cov_file);
+    nees = eval::evaluate_nees(gt, est, covariances, opt.max_dt_s);
+    jumps = eval::count_jumps(gt, est, covariances, opt.max_dt_s);
   }
   if (opt.json) {
     nlohmann::json j = eval::to_json(m);
     if (nees) {
       j["nees"] = eval::to_json(*nees);
+      j["jumps"] = eval::to_json(*jumps);
       j["cov_file"] = opt.cov_file;
     }
     j["gt_file"] = opt.gt_file;
@@ -159,6 +172,7 @@ int run_eval(const EvalCommandOptions& opt) {
     print_metrics(m);
     if (nees) {
       print_nees(*nees);
+      print_jumps(*jumps);
     }
   }
   return 0;
@@ -180,7 +194,7 @@ Subcommand add_eval_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--cov", opt->cov_file,
                   "Covariances of the estimated poses (the pose_covariance.txt of `ekfslam run`): "
-                  "adds their NEES against --gt")
+                  "adds their NEES and the jumps against --gt")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of text");
   cmd->add_option("--max-dt", opt->max_dt_s,

@@ -146,9 +146,11 @@ TEST(Cli, RunThenEvalOnASimulatedSequence) {
   EXPECT_TRUE(contains(nees.output, "NEES pose:")) << nees.output;
   EXPECT_TRUE(contains(nees.output, "5 poses with a covariance (1 not positive definite"))
       << nees.output;
+  EXPECT_TRUE(contains(nees.output, "jumps:")) << nees.output;
   const Result nees_json = run(with_cov + " --json");
   ASSERT_EQ(nees_json.exit_code, 0) << nees_json.output;
   EXPECT_TRUE(contains(nees_json.output, "\"inside_fraction\"")) << nees_json.output;
+  EXPECT_TRUE(contains(nees_json.output, "\"translation_jumps\"")) << nees_json.output;
   const Result no_gt = run("eval --est " + (out / "trajectory.txt").string() + " --cov " +
                            (out / "pose_covariance.txt").string());
   EXPECT_EQ(no_gt.exit_code, 1) << no_gt.output;
@@ -215,6 +217,36 @@ TEST(Cli, BenchmarkWritesItsTablesAndPrintsTheWallTime) {
   // Two runs of one method would be labelled "vro · <folder>".
   EXPECT_TRUE(contains(html, "vro")) << html.substr(0, 2000);
   EXPECT_FALSE(contains(html, "vro · ")) << "one run per method";
+}
+
+TEST(Cli, StressSuiteRunsItsSimulatedSequencesAndChecksTheTargets) {
+  test::ScratchDir dir("cli_stress");
+  const auto out = dir.path() / "out";
+  std::string data;
+  if (const auto tum = test::shared_data("7scenes_1000")) {
+    data = " --data " + tum->string();  // adds the three derived sequences
+  }
+  const Result r = run("benchmark --suite stress --frames 3 --methods vro,ekf-fr --runs 1" + data +
+                       " --jobs 2 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* text : {"## Stress", "| stress-indoor7-fps1.5 |", "| stress-lowtexture |",
+                           "| stress-fastturn |", "ekf-fr jumps", "Targets:", "wall time"}) {
+    EXPECT_TRUE(contains(r.output, text)) << text << "\n" << r.output;
+  }
+  EXPECT_TRUE(contains(r.output, "- PASS ") || contains(r.output, "- FAIL ")) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out / "data" / "stress-fastturn" / "groundtruth.txt"));
+  if (data.empty()) {
+    EXPECT_TRUE(contains(r.output, "note: no --data")) << r.output;
+  } else {
+    EXPECT_TRUE(contains(r.output, "| 7scenes_1000-degraded |")) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(out / "data" / "7scenes_1000-every20" / "rgb.txt"));
+  }
+  // --data must be a TUM folder to derive from.
+  test::write_wall_dataset(dir.path() / "wall", 3);
+  const Result tof = run("benchmark --suite stress --frames 3 --methods vro --data " +
+                         (dir.path() / "wall").string() + " --out " + (dir.path() / "o2").string());
+  EXPECT_EQ(tof.exit_code, 1) << tof.output;
+  EXPECT_TRUE(contains(tof.output, "TUM folder")) << tof.output;
 }
 
 TEST(Cli, ConsistencyWritesItsFilesAndPrintsTheFigures) {

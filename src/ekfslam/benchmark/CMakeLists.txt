@@ -3,6 +3,7 @@
 # on the feature-level simulation (consistency_study.hpp).
 ekfslam_add_module(benchmark
   SOURCES sequences.cpp job_runner.cpp aggregate.cpp tables.cpp suite.cpp paper_table1.cpp
+          rendered_sequences.cpp stress_suite.cpp stress_table.cpp
           consistency_study.cpp
   DEPS ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::report ekfslam::sim ekfslam::io
        ekfslam::core

@@ -11,8 +11,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The values of one metric over a row's successful runs.
 struct Samples {
-  std::vector<double> ate, rpe_t, rpe_r, epen, gap, nees, resets, failures, repeated, ms, cpu_ms,
-      fps;
+  std::vector<double> ate, rpe_t, rpe_r, epen, gap, nees, jumps, resets, failures, repeated, ms,
+      cpu_ms, fps;
 
   void add(const JobResult& r, const Sequence& sequence) {
     const auto& m = r.metrics;
@@ -22,6 +22,7 @@ struct Samples {
     epen.push_back(m && sequence.is_loop ? m->epen_pct : kNaN);
     gap.push_back(r.loop.loop_closure_error_m);
     nees.push_back(r.nees ? r.nees->pose.median : kNaN);
+    jumps.push_back(r.jumps ? static_cast<double>(r.jumps->jumps) : kNaN);
     resets.push_back(r.summary.filter_steps > 0 ? static_cast<double>(r.summary.resets) : kNaN);
     failures.push_back(static_cast<double>(r.summary.vro_failures));
     repeated.push_back(static_cast<double>(r.summary.repeated_frames));
@@ -94,6 +95,7 @@ std::vector<MethodRow> aggregate(const std::vector<Sequence>& sequences,
     row.epen_pct = statistic(s.epen);
     row.loop_gap_m = statistic(s.gap);
     row.nees_median = statistic(s.nees);
+    row.jumps = statistic(s.jumps);
     row.resets = statistic(s.resets);
     row.failures = statistic(s.failures);
     row.repeated_frames = statistic(s.repeated);
@@ -102,6 +104,20 @@ std::vector<MethodRow> aggregate(const std::vector<Sequence>& sequences,
     row.fps = statistic(s.fps);
   }
   return rows;
+}
+
+const MethodRow* find_row(const std::vector<MethodRow>& rows, std::size_t sequence,
+                          const std::string& method) {
+  for (const MethodRow& row : rows) {
+    if (row.sequence == sequence && row.method == method) {
+      return &row;
+    }
+  }
+  return nullptr;
+}
+
+double mean_of(const MethodRow* row, const Statistic MethodRow::*field) {
+  return row != nullptr ? (row->*field).mean : kNaN;
 }
 
 }  // namespace ekfslam::benchmark

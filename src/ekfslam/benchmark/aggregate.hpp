@@ -37,6 +37,7 @@ struct MethodRow {
   Statistic epen_pct;          ///< loops only (Sequence::is_loop), length from the ground truth
   Statistic loop_gap_m;        ///< |last − first| of the estimate
   Statistic nees_median;       ///< median pose NEES of a run (6 dof), where it has covariances
+  Statistic jumps;             ///< eval::JumpCount::jumps of a run, where it has covariances
   Statistic resets;            ///< EKF methods only
   Statistic failures;          ///< steps whose VRO / baseline odometry failed
   Statistic repeated_frames;   ///< steps whose frame repeated the previous one exactly
@@ -48,5 +49,12 @@ struct MethodRow {
 /// One row per (sequence, method) in the order the jobs first name them.
 std::vector<MethodRow> aggregate(const std::vector<Sequence>& sequences,
                                  const std::vector<JobResult>& results);
+
+/// The row of `method` on sequence `sequence`; nullptr when there is none.
+const MethodRow* find_row(const std::vector<MethodRow>& rows, std::size_t sequence,
+                          const std::string& method);
+
+/// The mean of `field` in `row`; NaN when there is no row.
+double mean_of(const MethodRow* row, const Statistic MethodRow::*field);
 
 }  // namespace ekfslam::benchmark

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ekfslam/eval/jump_count.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
 #include "ekfslam/eval/trajectory_nees.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
@@ -37,6 +38,9 @@ struct JobResult {
   /// The NEES of the poses against the ground truth, when it has one and the method reports
   /// pose covariances.
   std::optional<eval::TrajectoryNees> nees;
+  /// The steps whose motion exceeds the truth's by more than 5 σ of the reported
+  /// covariance (eval/jump_count.hpp), with the same ground truth and covariances as nees.
+  std::optional<eval::JumpCount> jumps;
   /// The estimate alone: |last − first| and its own length.
   eval::LoopMetrics loop;
   double wall_s = 0.0;            ///< the job's whole time: loading, running, evaluating, writing

@@ -65,6 +65,8 @@ JobResult run_job(const Sequence& sequence, const Job& job, const RunnerOptions&
       if (!writer.pose_covariances().empty()) {
         result.nees = eval::evaluate_nees(*dataset->ground_truth(), writer.trajectory(),
                                           writer.pose_covariances(), options.eval.max_dt_s);
+        result.jumps = eval::count_jumps(*dataset->ground_truth(), writer.trajectory(),
+                                         writer.pose_covariances(), options.eval.max_dt_s);
       }
     }
     result.loop = eval::evaluate_loop(writer.trajectory());

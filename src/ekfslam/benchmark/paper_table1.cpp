@@ -2,11 +2,9 @@
 
 #include <cmath>
 
-#include "ekfslam/benchmark/parallel_for.hpp"
+#include "ekfslam/benchmark/rendered_sequences.hpp"
 #include "ekfslam/benchmark/tables.hpp"
 #include "ekfslam/core/error.hpp"
-#include "ekfslam/io/dataset.hpp"
-#include "ekfslam/sim/simulation.hpp"
 
 namespace ekfslam::benchmark {
 
@@ -17,25 +15,6 @@ namespace {
 // The paper's Table I averages (SPEC §9).
 constexpr double kPaperEpenVro = 7.10, kPaperEpenEkf = 4.45, kPaperEpenEkfFr = 2.34;
 constexpr double kPaperEpenrEkf = 27.0, kPaperEpenrEkfFr = 60.9;
-
-/// One value as the tables print it: fixed decimals, "–" when undefined.
-std::string fixed(double value, int decimals) {
-  return format_statistic(statistic({value}), decimals);
-}
-
-const MethodRow* find_row(const SuiteReport& report, std::size_t sequence,
-                          const std::string& method) {
-  for (const MethodRow& row : report.rows) {
-    if (row.sequence == sequence && row.method == method) {
-      return &row;
-    }
-  }
-  return nullptr;
-}
-
-double mean_of(const MethodRow* row, const Statistic MethodRow::*field) {
-  return row != nullptr ? (row->*field).mean : std::nan("");
-}
 
 /// EPEN reduction of `epen` relative to vro's, in percent.
 double epenr(double epen_vro, double epen) {
@@ -66,23 +45,14 @@ std::vector<Sequence> simulate_paper_sequences(const fs::path& data_dir,
       scenarios.push_back(&sim::find_scenario(name));  // throws for an unknown one
     }
   }
-  // One rendering per loop, spread over the workers (each builds its own scene).
-  parallel_for(scenarios.size(), parallel_jobs, [&](std::size_t i) {
-    const fs::path dir = data_dir / scenarios[i]->name;
-    fs::remove_all(dir);
-    sim::SimulationOptions options;
-    options.seed = simulation.sensor_seed;
-    options.max_frames = simulation.max_frames;
-    sim::simulate(*scenarios[i], dir, options);
-  });
-  std::vector<Sequence> sequences;
-  const SequenceSearch search;
+  std::vector<Rendering> renderings;
   for (const sim::Scenario* s : scenarios) {
-    const auto dataset = io::open_dataset(data_dir / s->name);
-    Sequence sequence = describe_sequence(*dataset, s->name, search.loop_max_gap_ratio);
-    sequences.push_back(std::move(sequence));
+    Rendering r{s->name, s, {}};
+    r.options.seed = simulation.sensor_seed;
+    r.options.max_frames = simulation.max_frames;
+    renderings.push_back(std::move(r));
   }
-  return sequences;
+  return render_sequences(data_dir, renderings, parallel_jobs);
 }
 
 std::string paper_table1_markdown(const SuiteReport& report) {
@@ -101,7 +71,7 @@ std::string paper_table1_markdown(const SuiteReport& report) {
     const Sequence& sequence = report.sequences[s];
     const MethodRow* rows[3];
     for (int m = 0; m < 3; ++m) {
-      rows[m] = find_row(report, s, methods[static_cast<std::size_t>(m)]);
+      rows[m] = find_row(report.rows, s, methods[static_cast<std::size_t>(m)]);
       epen[m].push_back(mean_of(rows[m], &MethodRow::epen_pct));
       ate[m].push_back(mean_of(rows[m], &MethodRow::ate_rmse_m));
       rpe[m].push_back(mean_of(rows[m], &MethodRow::rpe_trans_m_per_s));
@@ -115,32 +85,35 @@ std::string paper_table1_markdown(const SuiteReport& report) {
       fr_better += epen[2].back() < epen[1].back() ? 1 : 0;
     }
     const std::string number = sequence.name.substr(sequence.name.find_last_of('-') + 1);
-    md += "| " + number + " | " + sequence.name + " | " + fixed(sequence.gt_path_length_m, 2);
+    md +=
+        "| " + number + " | " + sequence.name + " | " + format_value(sequence.gt_path_length_m, 2);
     for (int m = 0; m < 3; ++m) {
       md += " | " + (rows[m] ? format_statistic(rows[m]->epen_pct, 2) : std::string("–"));
     }
-    md += " | " + fixed(r_ekf, 1) + " | " + fixed(r_fr, 1);
+    md += " | " + format_value(r_ekf, 1) + " | " + format_value(r_fr, 1);
     for (int m = 0; m < 3; ++m) {
-      md += " | " + fixed(ate[m].back(), 3);
+      md += " | " + format_value(ate[m].back(), 3);
     }
     for (int m = 0; m < 3; ++m) {
-      md += " | " + fixed(rpe[m].back(), 4);
+      md += " | " + format_value(rpe[m].back(), 4);
     }
-    md += " | " + fixed(mean_of(rows[2], &MethodRow::resets), 1) + " |\n";
+    md += " | " + format_value(mean_of(rows[2], &MethodRow::resets), 1) + " |\n";
   }
-  md += "| | **average** | | **" + fixed(average(epen[0]), 2) + "** | **" +
-        fixed(average(epen[1]), 2) + "** | **" + fixed(average(epen[2]), 2) + "** | **" +
-        fixed(average(reduction_ekf), 1) + "** | **" + fixed(average(reduction_ekf_fr), 1) +
-        "** | " + fixed(average(ate[0]), 3) + " | " + fixed(average(ate[1]), 3) + " | " +
-        fixed(average(ate[2]), 3) + " | " + fixed(average(rpe[0]), 4) + " | " +
-        fixed(average(rpe[1]), 4) + " | " + fixed(average(rpe[2]), 4) + " | |\n";
-  md += "| | paper (Table I) | | " + fixed(kPaperEpenVro, 2) + " | " + fixed(kPaperEpenEkf, 2) +
-        " | " + fixed(kPaperEpenEkfFr, 2) + " | " + fixed(kPaperEpenrEkf, 1) + " | " +
-        fixed(kPaperEpenrEkfFr, 1) + " | | | | | | | |\n\n";
+  md += "| | **average** | | **" + format_value(average(epen[0]), 2) + "** | **" +
+        format_value(average(epen[1]), 2) + "** | **" + format_value(average(epen[2]), 2) +
+        "** | **" + format_value(average(reduction_ekf), 1) + "** | **" +
+        format_value(average(reduction_ekf_fr), 1) + "** | " + format_value(average(ate[0]), 3) +
+        " | " + format_value(average(ate[1]), 3) + " | " + format_value(average(ate[2]), 3) +
+        " | " + format_value(average(rpe[0]), 4) + " | " + format_value(average(rpe[1]), 4) +
+        " | " + format_value(average(rpe[2]), 4) + " | |\n";
+  md += "| | paper (Table I) | | " + format_value(kPaperEpenVro, 2) + " | " +
+        format_value(kPaperEpenEkf, 2) + " | " + format_value(kPaperEpenEkfFr, 2) + " | " +
+        format_value(kPaperEpenrEkf, 1) + " | " + format_value(kPaperEpenrEkfFr, 1) +
+        " | | | | | | | |\n\n";
   const double ratio = 100.0 * average(epen[2]) / average(epen[0]);
   md += "Targets: ekf-fr below ekf on " + std::to_string(fr_better) + " of " +
         std::to_string(compared) + " loops (target: all); ekf-fr's average EPEN is " +
-        fixed(ratio, 1) + " % of vro's (target ≤ 33 %; the paper: 33 %).\n\n";
+        format_value(ratio, 1) + " % of vro's (target ≤ 33 %; the paper: 33 %).\n\n";
   return md;
 }
 

@@ -12,15 +12,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// "7scenes_1000" for "../data/7scenes_1000/" too.
-std::string folder_name(const fs::path& dir) {
-  fs::path p = fs::absolute(dir).lexically_normal();
-  if (p.filename().empty()) {
-    p = p.parent_path();
-  }
-  return p.filename().string();
-}
-
 void search(const fs::path& dir, const fs::path& data_dir, const SequenceSearch& options,
             std::vector<Sequence>& found) {
   if (options.dataset.format || io::detect_dataset_format(dir)) {
@@ -47,6 +38,14 @@ void search(const fs::path& dir, const fs::path& data_dir, const SequenceSearch&
 }
 
 }  // namespace
+
+std::string folder_name(const fs::path& dir) {
+  fs::path p = fs::absolute(dir).lexically_normal();
+  if (p.filename().empty()) {
+    p = p.parent_path();
+  }
+  return p.filename().string();
+}
 
 Sequence describe_sequence(const io::Dataset& dataset, const std::string& name,
                            double loop_max_gap_ratio) {

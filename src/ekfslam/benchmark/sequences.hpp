@@ -40,6 +40,9 @@ struct SequenceSearch {
 std::vector<Sequence> find_sequences(const std::filesystem::path& data_dir,
                                      const SequenceSearch& search = {});
 
+/// The name of a folder: "7scenes_1000" for "../data/7scenes_1000/" too.
+std::string folder_name(const std::filesystem::path& dir);
+
 /// The facts of one opened dataset, named `name`.
 Sequence describe_sequence(const io::Dataset& dataset, const std::string& name,
                            double loop_max_gap_ratio);

@@ -1,6 +1,7 @@
 #include "ekfslam/benchmark/suite.hpp"
 
 #include "ekfslam/benchmark/paper_table1.hpp"
+#include "ekfslam/benchmark/stress_suite.hpp"
 #include "ekfslam/benchmark/tables.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
@@ -52,16 +53,32 @@ SuiteReport run_paper_table1_suite(SuiteReport report, const JobCallback& on_fin
   return report;
 }
 
+// Suite `stress`: simulated stress sequences, and those derived from --data when given.
+SuiteReport run_stress_suite(SuiteReport report, const JobCallback& on_finished) {
+  const SuiteOptions& o = report.options;
+  io::create_output_folder(o.out_dir);
+  report.sequences = prepare_stress_sequences(o.data_dir, o.out_dir / "data", o.simulation,
+                                              o.parallel_jobs, report.notes);
+  report.jobs = plan_jobs(report.sequences.size(), o.methods, o.runs);
+  run_and_summarize(report, on_finished);
+  report.files = write_tables(report);
+  return report;
+}
+
 }  // namespace
 
 std::vector<std::string> suite_names() {
-  return {"real", "paper-table1"};
+  return {"real", "paper-table1", "stress"};
+}
+
+std::vector<std::string> default_methods(const std::string& suite) {
+  return suite == "paper-table1" ? paper_table1_methods() : pipeline::method_names();
 }
 
 SuiteReport run_suite(const std::string& suite, SuiteOptions options,
                       const JobCallback& on_finished) {
   if (options.methods.empty()) {
-    options.methods = suite == "paper-table1" ? paper_table1_methods() : pipeline::method_names();
+    options.methods = default_methods(suite);
   }
   for (const std::string& method : options.methods) {
     pipeline::method_uses_seed(method);  // throws ConfigError naming the known methods
@@ -81,6 +98,9 @@ SuiteReport run_suite(const std::string& suite, SuiteOptions options,
   }
   if (suite == "paper-table1") {
     return run_paper_table1_suite(std::move(report), on_finished);
+  }
+  if (suite == "stress") {
+    return run_stress_suite(std::move(report), on_finished);
   }
   std::string known;
   for (const std::string& name : suite_names()) {

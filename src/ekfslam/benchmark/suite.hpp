@@ -6,6 +6,9 @@
 //   real          every dataset with ground truth (or without: timing and failures only)
 //                 found under --data, every method
 //   paper-table1  the paper's eight loops simulated (paper_table1.hpp), vro, ekf, ekf-fr
+//   stress        low frame rates, low texture, fast turns, degraded images: simulated, and
+//                 derived from a recorded TUM folder given as --data (stress_suite.hpp),
+//                 every method
 //
 // A new suite adds its name to suite_names() and a branch to run_suite() that builds its
 // sequences (recorded or simulated) and writes its tables.
@@ -25,7 +28,11 @@ namespace ekfslam::benchmark {
 /// The suites `ekfslam benchmark --suite` accepts.
 std::vector<std::string> suite_names();
 
-/// What a simulated suite (paper-table1) renders.
+/// The methods a suite runs when none are given: vro, ekf, ekf-fr for paper-table1, every
+/// method (pipeline::method_names()) otherwise.
+std::vector<std::string> default_methods(const std::string& suite);
+
+/// What a simulated suite (paper-table1, stress) renders.
 struct SimulatedSequences {
   std::vector<std::string> scenarios;     ///< empty: all of the suite's, in its order
   std::uint64_t sensor_seed = 0;          ///< the noise of the one rendering of each loop
@@ -40,7 +47,7 @@ struct SuiteOptions {
   std::filesystem::path out_dir;  ///< the tables; the runs in out_dir/runs/
   config::Config config;
   SequenceSearch search;          ///< search.dataset is taken from config.dataset
-  SimulatedSequences simulation;  ///< paper-table1: rendered into out_dir/data/
+  SimulatedSequences simulation;  ///< paper-table1, stress: rendered into out_dir/data/
 };
 
 struct SuiteReport {
@@ -50,6 +57,7 @@ struct SuiteReport {
   std::vector<Job> jobs;
   std::vector<JobResult> results;  ///< one per job, same order
   std::vector<MethodRow> rows;
+  std::vector<std::string> notes;            ///< what the suite skipped, and why
   double wall_s = 0.0;                       ///< running the jobs
   std::vector<std::filesystem::path> files;  ///< the tables written
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ekfslam/benchmark/paper_table1.hpp"
+#include "ekfslam/benchmark/stress_table.hpp"
 #include "ekfslam/core/error.hpp"
 
 namespace ekfslam::benchmark {
@@ -68,6 +69,7 @@ const std::vector<Column>& metric_columns() {
       {"EPEN [%]", "epen_pct", &MethodRow::epen_pct, 2},
       {"\\|end − start\\| [m]", "loop_gap_m", &MethodRow::loop_gap_m, 3},
       {"NEES median", "nees_median", &MethodRow::nees_median, 1},
+      {"jumps", "jumps", &MethodRow::jumps, 1},
       {"resets", "resets", &MethodRow::resets, 1},
       {"failures", "failures", &MethodRow::failures, 1},
       {"repeated", "repeated_frames", &MethodRow::repeated_frames, 1},
@@ -117,6 +119,7 @@ nlohmann::json job_json(const SuiteReport& report, const JobResult& r) {
   j["fps"] = r.summary.fps;
   j["metrics"] = r.metrics ? eval::to_json(*r.metrics) : nlohmann::json(nullptr);
   j["nees"] = r.nees ? eval::to_json(*r.nees) : nlohmann::json(nullptr);
+  j["jumps"] = r.jumps ? eval::to_json(*r.jumps) : nlohmann::json(nullptr);
   j["loop"] = eval::to_json(r.loop);
   return j;
 }
@@ -141,6 +144,10 @@ std::string format_statistic(const Statistic& s, int decimals) {
   return fixed(s.mean, decimals) + " (" + fixed(s.std, decimals) + ")";
 }
 
+std::string format_value(double value, int decimals) {
+  return format_statistic(statistic({value}), decimals);
+}
+
 std::string markdown_table(const SuiteReport& report) {
   const SuiteOptions& o = report.options;
   std::ostringstream md;
@@ -157,13 +164,18 @@ std::string markdown_table(const SuiteReport& report) {
      << fixed(100.0 * o.search.loop_max_gap_ratio, 0) << " % of its length from its start); "
      << "|end − start| of the estimate; NEES median = the median over a run's poses of the "
      << "pose NEES against the ground truth with the covariance the method reports (6 dof: "
-     << "≈ 5.3 when consistent, docs/metrics.md); failures = steps whose odometry failed (per "
+     << "≈ 5.3 when consistent, docs/metrics.md); jumps = the steps whose motion exceeds the "
+     << "true motion by more than 5 σ of the covariance the method reports (docs/metrics.md); "
+     << "failures = steps whose odometry failed (per "
         "run); repeated = frames that repeat the previous one exactly (no new measurement, "
         "the estimate holds; not failures); "
      << "ms/frame = the estimator's wall time per frame, without reading the frame; CPU "
      << "ms/frame = its thread's CPU time, which other processes on the cores do not "
      << "inflate; fps = 1000 / ms/frame\n\n";
 
+  for (const std::string& note : report.notes) {
+    md << "Note: " << note << ".\n\n";
+  }
   md << "## Sequences\n\n";
   md << "| sequence | format | frames | ground truth | path [m] | end − start [m] | loop |\n";
   md << "|---|---|---|---|---|---|---|\n";
@@ -208,6 +220,16 @@ std::string markdown_table(const SuiteReport& report) {
   return md.str();
 }
 
+std::string suite_markdown(const SuiteReport& report) {
+  if (report.suite == "paper-table1") {
+    return paper_table1_markdown(report) + markdown_table(report);
+  }
+  if (report.suite == "stress") {
+    return stress_markdown(report) + markdown_table(report);
+  }
+  return markdown_table(report);
+}
+
 std::string csv_table(const SuiteReport& report) {
   std::ostringstream csv;
   csv << "sequence,method,seeded,runs,failed_runs,frames";
@@ -246,6 +268,7 @@ nlohmann::json results_json(const SuiteReport& report) {
   j["threads_per_job"] = 1;
   j["wall_time_s"] = report.wall_s;
   j["failed_jobs"] = report.failed_jobs();
+  j["notes"] = report.notes;
   j["loop_max_gap_ratio"] = o.search.loop_max_gap_ratio;
   j["sequences"] = nlohmann::json::array();
   for (const Sequence& s : report.sequences) {
@@ -276,8 +299,7 @@ nlohmann::json results_json(const SuiteReport& report) {
 std::vector<fs::path> write_tables(const SuiteReport& report) {
   const fs::path& dir = report.options.out_dir;
   const std::vector<std::pair<fs::path, std::string>> files = {
-      {dir / "table.md", (report.suite == "paper-table1" ? paper_table1_markdown(report) : "") +
-                             markdown_table(report)},
+      {dir / "table.md", suite_markdown(report)},
       {dir / "table.csv", csv_table(report)},
       {dir / "results.json", results_json(report).dump(2) + "\n"},
   };
