@@ -28,7 +28,8 @@ TEST(StressSuite, IsASuite) {
 TEST(StressSuite, PlansTheSimulatedSequencesAndThoseDerivedFromData) {
   const std::vector<std::string> simulated = {"stress-indoor7-fps3",  "stress-indoor7-fps1.5",
                                               "stress-outdoor2-fps3", "stress-outdoor2-fps1.5",
-                                              "stress-lowtexture",    "stress-fastturn"};
+                                              "stress-lowtexture",    "stress-notexture",
+                                              "stress-fastturn"};
   EXPECT_EQ(stress_sequence_names(""), simulated);
   std::vector<std::string> all = simulated;
   for (const char* suffix : {"-every10", "-every20", "-degraded"}) {

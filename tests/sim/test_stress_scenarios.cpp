@@ -1,5 +1,6 @@
-// The stress suite's scenes (sim/scenarios.hpp): the low-texture room has few SIFT keypoints
-// where it is untextured and about as many as paper-indoor-7 elsewhere; the fast-turn loop
+// The stress suite's scenes (sim/scenarios.hpp): the low-texture room has fewer SIFT
+// keypoints in its low-texture part, the untextured one nearly none, and both about as many as
+// paper-indoor-7 elsewhere; the fast-turn loop
 // turns several times faster than the paper's loops.
 
 #include <gtest/gtest.h>
@@ -47,17 +48,20 @@ double largest_turn(const LoopPath& path, double speed_mps, double fps) {
 
 TEST(StressScenarios, AreFoundByNameBesideThePapers) {
   EXPECT_EQ(scenarios().size(), 8u);
-  ASSERT_EQ(stress_scenarios().size(), 2u);
-  EXPECT_EQ(find_scenario("stress-lowtexture").untextured_fraction, 0.4);
+  ASSERT_EQ(stress_scenarios().size(), 3u);
+  EXPECT_EQ(find_scenario("stress-lowtexture").low_texture_fraction, 0.4);
+  EXPECT_EQ(find_scenario("stress-lowtexture").low_texture_contrast, 0.5);
+  EXPECT_EQ(find_scenario("stress-notexture").low_texture_contrast, 0.0);
   EXPECT_EQ(find_scenario("stress-fastturn").kind, SceneKind::indoor);
   for (const Scenario& s : scenarios()) {
-    EXPECT_EQ(s.untextured_fraction, 0.0) << s.name;  // the paper's scenes stay textured
+    EXPECT_EQ(s.low_texture_fraction, 0.0) << s.name;  // the paper's scenes stay textured
   }
 }
 
-TEST(StressScenarios, TheUntexturedStretchHasFewSiftKeypoints) {
+TEST(StressScenarios, TheLowTextureStretchHasFewSiftKeypointsAndTheUntexturedNearlyNone) {
   const World textured = build_world(find_scenario("paper-indoor-7"));
   const World low = build_world(find_scenario("stress-lowtexture"));
+  const World none = build_world(find_scenario("stress-notexture"));
   const io::Trajectory loop = loop_trajectory(low.path, low.terrain, RobotMount{}, 0.3, 10.0);
   // The same room and loop as paper-indoor-7.
   const io::Trajectory paper =
@@ -66,19 +70,24 @@ TEST(StressScenarios, TheUntexturedStretchHasFewSiftKeypoints) {
   EXPECT_LT((loop[loop.size() / 2].T_world_cam.t - paper[paper.size() / 2].T_world_cam.t).norm(),
             1e-12);
 
-  // At the loop's −X end, deep in the untextured part.
+  // At the loop's −X end, deep in the part with little or no texture.
   const auto far_end = std::min_element(loop.begin(), loop.end(),
                                         [](const io::StampedPose& a, const io::StampedPose& b) {
                                           return a.T_world_cam.t.x() < b.T_world_cam.t.x();
                                         });
-  const double flat = mean_keypoints(low, *far_end);
-  const double flat_textured = mean_keypoints(textured, *far_end);
-  EXPECT_LT(flat, 0.3 * flat_textured) << flat << " vs " << flat_textured;
-  // At the start nothing untextured is in view: as many as in paper-indoor-7.
+  const double full = mean_keypoints(textured, *far_end);
+  const double half = mean_keypoints(low, *far_end);
+  const double flat = mean_keypoints(none, *far_end);
+  EXPECT_LT(half, 0.6 * full) << half << " vs " << full;
+  EXPECT_LT(flat, 0.5 * half) << flat << " vs " << half;
+  EXPECT_LT(flat, 0.1 * full) << flat << " vs " << full;
+  // At the start nothing of that part is in view: as many as in paper-indoor-7.
   const double start = mean_keypoints(low, loop.front());
+  const double start_none = mean_keypoints(none, loop.front());
   const double start_textured = mean_keypoints(textured, loop.front());
   EXPECT_GT(start, 20.0);
   EXPECT_NEAR(start, start_textured, 0.2 * start_textured);
+  EXPECT_NEAR(start_none, start_textured, 0.2 * start_textured);
 }
 
 TEST(StressScenarios, TheFastTurnLoopTurnsSeveralTimesFasterThanThePapers) {

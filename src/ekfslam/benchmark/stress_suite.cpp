@@ -58,7 +58,10 @@ const std::vector<SimulatedStress>& stress_simulated_sequences() {
       {"stress-outdoor2-fps1.5", "paper-outdoor-2", 1.5, 0.3,
        "low frame rate: paper-outdoor-2 at 1.5 frames/s (20 cm a frame)"},
       {"stress-lowtexture", "stress-lowtexture", 10.0, 0.3,
-       "low texture: paper-indoor-7's room, its far 40 % (floor, walls, boxes) untextured"},
+       "low texture: paper-indoor-7's room, its far 40 % (floor, walls, boxes) at half the "
+       "texture contrast"},
+      {"stress-notexture", "stress-notexture", 10.0, 0.3,
+       "no texture: paper-indoor-7's room, its far 40 % (floor, walls, boxes) without texture"},
       {"stress-fastturn", "stress-fastturn", 10.0, 0.5,
        "fast turns: a 12 m loop with tight corners at 0.5 m/s"},
   };

@@ -5,7 +5,8 @@
 //   simulated (rendered into OUT/data/):
 //     stress-indoor7-fps3, -fps1.5    paper-indoor-7 at 3 and 1.5 frames/s (0.1, 0.2 m a frame)
 //     stress-outdoor2-fps3, -fps1.5   paper-outdoor-2 likewise
-//     stress-lowtexture               paper-indoor-7's room with the far 40 % untextured
+//     stress-lowtexture               paper-indoor-7's room, the far 40 % at half the contrast
+//     stress-notexture                the same without texture there
 //     stress-fastturn                 a loop with tight corners, driven at 0.5 m/s
 //   derived from a recorded TUM folder given as --data (written into OUT/data/):
 //     <folder>-every10, -every20      every 10th / 20th frame

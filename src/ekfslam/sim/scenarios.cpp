@@ -52,11 +52,17 @@ constexpr double kSoilAlbedo = 0.35, kSoilContrast = 0.75;
 constexpr double kRockAlbedo = 0.5, kRockContrast = 0.5;
 constexpr double kShrubAlbedo = 0.3, kShrubContrast = 0.8;
 
-/// `material` without its texture.
-Material untextured(Material material) {
-  material.contrast = 0.0;
-  return material;
-}
+/// The part of an indoor scene with little texture: x < x_max, the contrast of its
+/// materials × contrast_factor. Nowhere by default.
+struct LowTextureRegion {
+  double x_max = -std::numeric_limits<double>::infinity();
+  double contrast_factor = 1.0;
+
+  Material applied_to(Material material) const {
+    material.contrast *= contrast_factor;
+    return material;
+  }
+};
 
 /// The triangles of `mesh` whose centroid lies at x < x_split, and the others (both with all
 /// of its vertices: the same surface, in two parts).
@@ -72,16 +78,16 @@ std::pair<TriangleMesh, TriangleMesh> split_at_x(const TriangleMesh& mesh, doubl
   return parts;
 }
 
-/// Adds the box [lo, hi] with `material`, its part at x < x_untextured without texture.
+/// Adds the box [lo, hi] with `material`, its part in `low` with low texture.
 void add_box(RayScene& scene, const Vec3& lo, const Vec3& hi, const Material& material,
-             double x_untextured) {
-  if (x_untextured <= lo.x()) {
+             const LowTextureRegion& low) {
+  if (low.x_max <= lo.x()) {
     scene.add(box_mesh(lo, hi), material);
-  } else if (x_untextured >= hi.x()) {
-    scene.add(box_mesh(lo, hi), untextured(material));
+  } else if (low.x_max >= hi.x()) {
+    scene.add(box_mesh(lo, hi), low.applied_to(material));
   } else {
-    scene.add(box_mesh(lo, Vec3(x_untextured, hi.y(), hi.z())), untextured(material));
-    scene.add(box_mesh(Vec3(x_untextured, lo.y(), lo.z()), hi), material);
+    scene.add(box_mesh(lo, Vec3(low.x_max, hi.y(), hi.z())), low.applied_to(material));
+    scene.add(box_mesh(Vec3(low.x_max, lo.y(), lo.z()), hi), material);
   }
 }
 
@@ -97,26 +103,28 @@ void build_indoor(const Scenario& sc, core::RandomSource& rng, World& world) {
                             rng.uniform(0.1, 0.15), rng.uniform(0.0, std::numbers::pi),
                             sc.roughness * rng.uniform(0.04, 0.1)});
   }
-  // Surfaces at x < x_flat have no texture (none without untextured_fraction).
-  const double x_flat = sc.untextured_fraction > 0.0 ? x0 + sc.untextured_fraction * (x1 - x0)
-                                                     : -std::numeric_limits<double>::infinity();
+  // Surfaces at x < low.x_max have little texture (none without low_texture_fraction).
+  LowTextureRegion low;
+  if (sc.low_texture_fraction > 0.0) {
+    low = {x0 + sc.low_texture_fraction * (x1 - x0), sc.low_texture_contrast};
+  }
   const auto elevation = [&](double x, double z) { return world.terrain.elevation(x, z); };
   const Material floor{kFloorAlbedo, kFloorContrast, rng.engine()()};
-  if (x_flat <= x0) {
+  if (low.x_max <= x0) {
     world.scene.add(heightfield_mesh(elevation, x0, x1, z0, z1, 0.04), floor);
   } else {
-    const auto [flat, textured] =
-        split_at_x(heightfield_mesh(elevation, x0, x1, z0, z1, 0.04), x_flat);
-    world.scene.add(flat, untextured(floor));
+    const auto [low_part, textured] =
+        split_at_x(heightfield_mesh(elevation, x0, x1, z0, z1, 0.04), low.x_max);
+    world.scene.add(low_part, low.applied_to(floor));
     world.scene.add(textured, floor);
   }
   // Walls 2.5 m high, 10 cm thick.
   const double top = -2.5, t = 0.1;
   const Material wall{kWallAlbedo, kWallContrast, rng.engine()()};
-  add_box(world.scene, Vec3(x0 - t, top, z0 - t), Vec3(x1 + t, 0.1, z0), wall, x_flat);
-  add_box(world.scene, Vec3(x0 - t, top, z1), Vec3(x1 + t, 0.1, z1 + t), wall, x_flat);
-  add_box(world.scene, Vec3(x0 - t, top, z0), Vec3(x0, 0.1, z1), wall, x_flat);
-  add_box(world.scene, Vec3(x1, top, z0), Vec3(x1 + t, 0.1, z1), wall, x_flat);
+  add_box(world.scene, Vec3(x0 - t, top, z0 - t), Vec3(x1 + t, 0.1, z0), wall, low);
+  add_box(world.scene, Vec3(x0 - t, top, z1), Vec3(x1 + t, 0.1, z1 + t), wall, low);
+  add_box(world.scene, Vec3(x0 - t, top, z0), Vec3(x0, 0.1, z1), wall, low);
+  add_box(world.scene, Vec3(x1, top, z0), Vec3(x1 + t, 0.1, z1), wall, low);
   // Furniture-sized boxes away from the path (the robot must not drive through them).
   for (int placed = 0, tries = 0; placed < 10 && tries < 500; ++tries) {
     const double sx = rng.uniform(0.3, 1.0), sz = rng.uniform(0.3, 1.0), sy = rng.uniform(0.4, 1.1);
@@ -127,7 +135,7 @@ void build_indoor(const Scenario& sc, core::RandomSource& rng, World& world) {
     const double base = -world.terrain.elevation(cx, cz) + 0.05;
     add_box(world.scene, Vec3(cx - 0.5 * sx, base - sy, cz - 0.5 * sz),
             Vec3(cx + 0.5 * sx, base, cz + 0.5 * sz),
-            Material{rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.7), rng.engine()()}, x_flat);
+            Material{rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.7), rng.engine()()}, low);
     ++placed;
   }
 }
@@ -192,9 +200,16 @@ const std::vector<Scenario>& stress_scenarios() {
     Scenario low_texture = scenarios()[6];  // paper-indoor-7: the same room and loop
     low_texture.name = "stress-lowtexture";
     low_texture.description =
+        "paper-indoor-7's room and loop, the far 40 % of the room (floor, walls, boxes) with "
+        "half the texture contrast";
+    low_texture.low_texture_fraction = 0.4;
+    low_texture.low_texture_contrast = 0.5;
+    Scenario no_texture = low_texture;
+    no_texture.name = "stress-notexture";
+    no_texture.description =
         "paper-indoor-7's room and loop, the far 40 % of the room (floor, walls, boxes) "
-        "untextured";
-    low_texture.untextured_fraction = 0.4;
+        "without texture";
+    no_texture.low_texture_contrast = 0.0;
     Scenario fast_turn = indoor(1, 12.0, 1.0, 1.0, "tight corners");
     fast_turn.name = "stress-fastturn";
     fast_turn.description =
@@ -202,7 +217,7 @@ const std::vector<Scenario>& stress_scenarios() {
         "under mats";
     fast_turn.shape.superellipse_exponent = 8.0;
     fast_turn.scene_seed = 3001;
-    return std::vector<Scenario>{low_texture, fast_turn};
+    return std::vector<Scenario>{low_texture, no_texture, fast_turn};
   }();
   return all;
 }

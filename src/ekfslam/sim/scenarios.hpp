@@ -23,16 +23,19 @@ struct Scenario {
   std::uint64_t scene_seed = 0;  ///< draws the scene's layout and textures
   double roughness = 1.0;        ///< scales the terrain's relief (outdoor) or bumps (indoor)
   /// Indoor: the part of the room at its −X end (the far side from the start), this fraction
-  /// of its width, has no texture: floor, walls and boxes there have Material::contrast 0,
-  /// so a stretch of the loop sees little more than the shading of the relief. 0 (the
-  /// paper's scenarios): textured everywhere.
-  double untextured_fraction = 0.0;
+  /// of its width, has little texture: floor, walls and boxes there keep only
+  /// low_texture_contrast of their material's contrast (0: a flat albedo), so a stretch of
+  /// the loop sees little more than the shading of the relief. 0 (the paper's scenarios):
+  /// textured everywhere.
+  double low_texture_fraction = 0.0;
+  double low_texture_contrast = 0.0;  ///< the factor on Material::contrast in that part
 };
 
 /// The paper's eight scenarios, in Table I order.
 const std::vector<Scenario>& scenarios();
-/// The stress suite's own scenes: stress-lowtexture (paper-indoor-7's room with its far 40 %
-/// untextured) and stress-fastturn (a 12 m loop with tight corners).
+/// The stress suite's own scenes: stress-lowtexture and stress-notexture (paper-indoor-7's
+/// room with its far 40 % at half the texture contrast, or none), stress-fastturn (a 12 m
+/// loop with tight corners).
 const std::vector<Scenario>& stress_scenarios();
 /// The scenario named `name` among scenarios() and stress_scenarios(); throws ConfigError
 /// listing the known names otherwise.
