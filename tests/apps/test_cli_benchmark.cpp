@@ -17,17 +17,14 @@ namespace {
 
 using Result = test::CliResult;
 using test::contains;
-
-Result run(const std::string& args) {
-  return test::run_cli(args);
-}
+using test::run_cli;
 
 TEST(Cli, BenchmarkWritesItsTablesAndPrintsTheWallTime) {
   test::ScratchDir dir("cli_benchmark");
   test::write_wall_dataset(dir.path() / "data" / "wall", 4);
   const auto out = dir.path() / "out";
-  const Result r = run("benchmark --suite real --data " + (dir.path() / "data").string() +
-                       " --methods vro,cv-icp --runs 2 --jobs 2 --out " + out.string());
+  const Result r = run_cli("benchmark --suite real --data " + (dir.path() / "data").string() +
+                           " --methods vro,cv-icp --runs 2 --jobs 2 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "[3/3]")) << r.output;
   EXPECT_TRUE(contains(r.output, "| wall | vro | 2 |")) << r.output;
@@ -56,8 +53,8 @@ TEST(Cli, StressSuiteRunsItsSimulatedSequencesAndChecksTheTargets) {
   if (const auto tum = test::shared_data("7scenes_1000")) {
     data = " --data " + tum->string();  // adds the three derived sequences
   }
-  const Result r = run("benchmark --suite stress --frames 3 --methods vro,ekf-fr --runs 1" + data +
-                       " --jobs 2 --out " + out.string());
+  const Result r = run_cli("benchmark --suite stress --frames 3 --methods vro,ekf-fr --runs 1" +
+                           data + " --jobs 2 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* text : {"## Stress", "| stress-indoor7-fps1.5 |", "| stress-lowtexture |",
                            "| stress-fastturn |", "ekf-fr jumps", "Targets:", "wall time"}) {
@@ -73,8 +70,9 @@ TEST(Cli, StressSuiteRunsItsSimulatedSequencesAndChecksTheTargets) {
   }
   // --data must be a TUM folder to derive from.
   test::write_wall_dataset(dir.path() / "wall", 3);
-  const Result tof = run("benchmark --suite stress --frames 3 --methods vro --data " +
-                         (dir.path() / "wall").string() + " --out " + (dir.path() / "o2").string());
+  const Result tof =
+      run_cli("benchmark --suite stress --frames 3 --methods vro --data " +
+              (dir.path() / "wall").string() + " --out " + (dir.path() / "o2").string());
   EXPECT_EQ(tof.exit_code, 1) << tof.output;
   EXPECT_TRUE(contains(tof.output, "TUM folder")) << tof.output;
 }
@@ -82,7 +80,7 @@ TEST(Cli, StressSuiteRunsItsSimulatedSequencesAndChecksTheTargets) {
 TEST(Cli, ConsistencyWritesItsFilesAndPrintsTheFigures) {
   test::ScratchDir dir("cli_consistency");
   const auto out = dir.path() / "out";
-  const Result r = run("consistency --runs 2 --steps 6 --jobs 2 --out " + out.string());
+  const Result r = run_cli("consistency --runs 2 --steps 6 --jobs 2 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* text : {"ekf-fr-paper", "ekf-fr-exact", "inside", "resets", "wall time"}) {
     EXPECT_TRUE(contains(r.output, text)) << text << "\n" << r.output;
@@ -97,22 +95,22 @@ TEST(Cli, BenchmarkMistakesAreNamed) {
   test::write_wall_dataset(dir.path() / "data" / "wall", 3);
   const std::string data = " --data " + (dir.path() / "data").string();
   const std::string out = " --out " + (dir.path() / "out").string();
-  const Result suite = run("benchmark --suite paper-table9" + data + out);
+  const Result suite = run_cli("benchmark --suite paper-table9" + data + out);
   EXPECT_NE(suite.exit_code, 0);
   EXPECT_TRUE(contains(suite.output, "--suite")) << suite.output;
   EXPECT_TRUE(contains(suite.output, "real")) << suite.output;
-  const Result method = run("benchmark --suite real --methods vro,slam9000" + data + out);
+  const Result method = run_cli("benchmark --suite real --methods vro,slam9000" + data + out);
   EXPECT_EQ(method.exit_code, 1) << method.output;
   EXPECT_TRUE(contains(method.output, "'slam9000'")) << method.output;
   EXPECT_TRUE(contains(method.output, "cv-rgbd")) << method.output;  // names the known ones
-  const Result no_data = run("benchmark --suite real" + out);
+  const Result no_data = run_cli("benchmark --suite real" + out);
   EXPECT_EQ(no_data.exit_code, 1) << no_data.output;
   EXPECT_TRUE(contains(no_data.output, "--data")) << no_data.output;
   const Result empty =
-      run("benchmark --data " + (dir.path() / "data" / "wall" / "range").string() + out);
+      run_cli("benchmark --data " + (dir.path() / "data" / "wall" / "range").string() + out);
   EXPECT_EQ(empty.exit_code, 1) << empty.output;
   EXPECT_TRUE(contains(empty.output, "no dataset found")) << empty.output;
-  const Result runs = run("benchmark --runs 0" + data + out);
+  const Result runs = run_cli("benchmark --runs 0" + data + out);
   EXPECT_NE(runs.exit_code, 0);
   EXPECT_TRUE(contains(runs.output, "--runs")) << runs.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "table.md"));
