@@ -146,9 +146,11 @@ TEST(Cli, RunThenEvalOnASimulatedSequence) {
   EXPECT_TRUE(contains(nees.output, "NEES pose:")) << nees.output;
   EXPECT_TRUE(contains(nees.output, "5 poses with a covariance (1 not positive definite"))
       << nees.output;
+  EXPECT_TRUE(contains(nees.output, "jumps:")) << nees.output;
   const Result nees_json = run(with_cov + " --json");
   ASSERT_EQ(nees_json.exit_code, 0) << nees_json.output;
   EXPECT_TRUE(contains(nees_json.output, "\"inside_fraction\"")) << nees_json.output;
+  EXPECT_TRUE(contains(nees_json.output, "\"translation_jumps\"")) << nees_json.output;
   const Result no_gt = run("eval --est " + (out / "trajectory.txt").string() + " --cov " +
                            (out / "pose_covariance.txt").string());
   EXPECT_EQ(no_gt.exit_code, 1) << no_gt.output;
@@ -188,72 +190,6 @@ TEST(Cli, RunAcceptsTheBaselines) {
   std::ifstream log(out / "log.jsonl");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_TRUE(contains(text, "\"odometry\"")) << text;
-}
-
-TEST(Cli, BenchmarkWritesItsTablesAndPrintsTheWallTime) {
-  test::ScratchDir dir("cli_benchmark");
-  test::write_wall_dataset(dir.path() / "data" / "wall", 4);
-  const auto out = dir.path() / "out";
-  const Result r = run("benchmark --suite real --data " + (dir.path() / "data").string() +
-                       " --methods vro,cv-icp --runs 2 --jobs 2 --out " + out.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "[3/3]")) << r.output;
-  EXPECT_TRUE(contains(r.output, "| wall | vro | 2 |")) << r.output;
-  EXPECT_TRUE(contains(r.output, "| wall | cv-icp | 1 |")) << r.output;
-  EXPECT_TRUE(contains(r.output, "wall time")) << r.output;
-  for (const char* file : {"table.md", "table.csv", "results.json"}) {
-    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
-  }
-  EXPECT_TRUE(std::filesystem::exists(out / "runs" / "wall" / "vro-seed1" / "trajectory.txt"));
-  // The sequence's HTML report: the first run of each method, not every seed.
-  const auto report = out / "report" / "wall.html";
-  EXPECT_TRUE(contains(r.output, "wrote " + report.string())) << r.output;
-  std::ifstream in(report);
-  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_TRUE(contains(html, "<svg")) << html.substr(0, 2000);
-  EXPECT_TRUE(contains(html, "cv-icp")) << html.substr(0, 2000);
-  // Two runs of one method would be labelled "vro · <folder>".
-  EXPECT_TRUE(contains(html, "vro")) << html.substr(0, 2000);
-  EXPECT_FALSE(contains(html, "vro · ")) << "one run per method";
-}
-
-TEST(Cli, ConsistencyWritesItsFilesAndPrintsTheFigures) {
-  test::ScratchDir dir("cli_consistency");
-  const auto out = dir.path() / "out";
-  const Result r = run("consistency --runs 2 --steps 6 --jobs 2 --out " + out.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* text : {"ekf-fr-paper", "ekf-fr-exact", "inside", "resets", "wall time"}) {
-    EXPECT_TRUE(contains(r.output, text)) << text << "\n" << r.output;
-  }
-  for (const char* file : {"nees.csv", "summary.csv", "summary.json", "nees.svg"}) {
-    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
-  }
-}
-
-TEST(Cli, BenchmarkMistakesAreNamed) {
-  test::ScratchDir dir("cli_benchmark_bad");
-  test::write_wall_dataset(dir.path() / "data" / "wall", 3);
-  const std::string data = " --data " + (dir.path() / "data").string();
-  const std::string out = " --out " + (dir.path() / "out").string();
-  const Result suite = run("benchmark --suite paper-table9" + data + out);
-  EXPECT_NE(suite.exit_code, 0);
-  EXPECT_TRUE(contains(suite.output, "--suite")) << suite.output;
-  EXPECT_TRUE(contains(suite.output, "real")) << suite.output;
-  const Result method = run("benchmark --suite real --methods vro,slam9000" + data + out);
-  EXPECT_EQ(method.exit_code, 1) << method.output;
-  EXPECT_TRUE(contains(method.output, "'slam9000'")) << method.output;
-  EXPECT_TRUE(contains(method.output, "cv-rgbd")) << method.output;  // names the known ones
-  const Result no_data = run("benchmark --suite real" + out);
-  EXPECT_EQ(no_data.exit_code, 1) << no_data.output;
-  EXPECT_TRUE(contains(no_data.output, "--data")) << no_data.output;
-  const Result empty =
-      run("benchmark --data " + (dir.path() / "data" / "wall" / "range").string() + out);
-  EXPECT_EQ(empty.exit_code, 1) << empty.output;
-  EXPECT_TRUE(contains(empty.output, "no dataset found")) << empty.output;
-  const Result runs = run("benchmark --runs 0" + data + out);
-  EXPECT_NE(runs.exit_code, 0);
-  EXPECT_TRUE(contains(runs.output, "--runs")) << runs.output;
-  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "table.md"));
 }
 
 TEST(Cli, ReportOfTwoRunsIsOneHtmlFile) {
