@@ -25,5 +25,5 @@ target_compile_definitions(bench_estimators PRIVATE EKFSLAM_DEFAULT_DATA_DIR="${
 ekfslam_set_warnings(bench_estimators)
 
 add_executable(long_run long_run.cpp)
-target_link_libraries(long_run PRIVATE ekfslam::config ekfslam::pipeline ekfslam::sim CLI11::CLI11)
+target_link_libraries(long_run PRIVATE ekfslam::config ekfslam::methods ekfslam::sim CLI11::CLI11)
 ekfslam_set_warnings(long_run)

@@ -1,6 +1,6 @@
 // A long simulated run: a scenario's loop driven lap after lap (sim::LoopRenderer), every
 // frame rendered in memory and processed by an estimator (`ekf-fr` by default, built by
-// pipeline::make_estimator as `ekfslam run` builds it, one OpenCV thread). For every block
+// methods::make_estimator as `ekfslam run` builds it, one OpenCV thread). For every block
 // of frames it prints the estimator's CPU ms per frame, the process's resident set and its
 // peak so far, and the features in the filter; none of them may grow with the length of
 // the run (docs/robustness.md, "Long runs").
@@ -18,6 +18,7 @@
 #include "ekfslam/config/config.hpp"
 #include "ekfslam/core/process_memory.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/sim/loop_renderer.hpp"
 
@@ -79,7 +80,7 @@ int run(const Options& opt) {
   const config::Config cfg =
       opt.config_file.empty() ? config::Config{} : config::load_config(opt.config_file);
   const auto estimator =
-      pipeline::make_estimator(opt.method, cfg.method, renderer.pose(0).T_world_cam, opt.seed);
+      methods::make_estimator(opt.method, cfg.method, renderer.pose(0).T_world_cam, opt.seed);
   const double frames_per_lap = static_cast<double>(renderer.loop().size() - 1);
   std::printf("%s (%s) on %s: %zu frames, %.0f a lap, blocks of %zu\n", opt.method.c_str(),
               opt.config_file.empty() ? "default config" : opt.config_file.c_str(),
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", opt.scenario, "Scenario (ekfslam simulate --list)")
       ->capture_default_str();
   app.add_option("--method", opt.method, "Estimator")
-      ->check(CLI::IsMember(pipeline::method_names()))
+      ->check(CLI::IsMember(methods::method_names()))
       ->capture_default_str();
   app.add_option("--config", opt.config_file, "YAML configuration file (ekfslam config --dump)")
       ->check(CLI::ExistingFile);

@@ -3,7 +3,8 @@
 # runs `apt-get update` once, only when something is missing.
 #   scripts/install-deps.sh            build + test dependencies (gcc's ASan/UBSan included)
 #   scripts/install-deps.sh --test     also what only the tests run: chromium (headless),
-#                                      which renders the HTML report (`make test` uses this)
+#                                      which renders the HTML report, and pytest for the
+#                                      Python module (`make test` uses this)
 #   scripts/install-deps.sh fuzz       also clang and its libFuzzer (make fuzz)
 set -euo pipefail
 
@@ -13,10 +14,11 @@ packages=(
   libopencv-dev libopencv-contrib-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy
 )
 for arg in "$@"; do
   case "$arg" in
-    --test) packages+=(chromium) ;;
+    --test) packages+=(chromium python3-pytest) ;;
     fuzz) packages+=(clang libclang-rt-14-dev) ;;
     *)
       echo "install-deps: unknown argument '$arg' (known: --test, fuzz)" >&2

@@ -20,6 +20,7 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/io/dataset.hpp"
+#include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
 #include "ekfslam/viz/colors.hpp"
@@ -149,7 +150,7 @@ int run_run(const RunOptions& opt) {
   const auto dataset = io::open_dataset(opt.dataset, cfg.dataset);
   range = pipeline::clamp_frame_range(range, dataset->size());  // before --out is created
   const core::Pose T0 = pipeline::initial_pose(*dataset, range.begin, cfg.method.pipeline);
-  const auto estimator = pipeline::make_estimator(opt.method, cfg.method, T0, opt.seed);
+  const auto estimator = methods::make_estimator(opt.method, cfg.method, T0, opt.seed);
 
   pipeline::RunWriter writer(opt.out);
   std::vector<pipeline::RunObserver*> observers = {&writer};
@@ -234,7 +235,7 @@ Subcommand add_run_command(CLI::App& app) {
   cmd->add_option("dataset", opt->dataset, "Dataset folder (TUM RGB-D, ToF folder or SR4000)")
       ->required();
   cmd->add_option("--method", opt->method, "Estimator")
-      ->check(CLI::IsMember(pipeline::method_names()))
+      ->check(CLI::IsMember(methods::method_names()))
       ->capture_default_str();
   cmd->add_option("--config", opt->config_file, "YAML configuration file (see config --dump)")
       ->check(CLI::ExistingFile);

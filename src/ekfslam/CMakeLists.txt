@@ -1,6 +1,7 @@
 # One static library per module; dependencies point one way:
-# core -> camera -> io -> (frontend -> baseline, filter, eval, report, sim) -> pipeline
-#   -> config -> benchmark -> apps
+# core -> camera -> io -> (frontend, filter, eval) -> pipeline -> config -> api   (the core)
+# then the components: baseline (-> methods), sim, and report, viz, methods, benchmark
+# (the modules of the command line), each above the core.
 add_subdirectory(core)
 add_subdirectory(camera)
 add_subdirectory(io)
@@ -8,9 +9,15 @@ add_subdirectory(frontend)
 add_subdirectory(baseline)
 add_subdirectory(filter)
 add_subdirectory(eval)
-add_subdirectory(report)
 add_subdirectory(pipeline)
-add_subdirectory(sim)
-add_subdirectory(viz)
 add_subdirectory(config)
-add_subdirectory(benchmark)
+add_subdirectory(api)
+if(EKFSLAM_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
+if(EKFSLAM_BUILD_APPS)
+  add_subdirectory(report)
+  add_subdirectory(viz)
+  add_subdirectory(methods)
+  add_subdirectory(benchmark)
+endif()

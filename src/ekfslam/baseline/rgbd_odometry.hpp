@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "ekfslam/baseline/baseline_config.hpp"
 #include "ekfslam/core/pose.hpp"
 #include "ekfslam/frontend/feature_extractor.hpp"
 #include "ekfslam/io/frame.hpp"
@@ -28,18 +29,6 @@ std::string method_name(RgbdOdometryKind kind);
 std::vector<std::string> baseline_method_names();
 /// The kind of a method name; std::nullopt when it is not a baseline.
 std::optional<RgbdOdometryKind> parse_baseline_method(const std::string& method);
-
-/// OpenCV's parameters that the baselines expose, with OpenCV's defaults.
-struct BaselineConfig {
-  /// Pixels deeper than this are ignored (cv-rgbd, cv-icp, cv-rgbd-icp).
-  double max_depth_m = 4.0;
-  /// Correspondences whose depths differ by more are rejected (all four).
-  double max_depth_difference_m = 0.07;
-  /// compute() fails when the motion of one step exceeds these (cv-rgbd, cv-icp,
-  /// cv-rgbd-icp; FastICPOdometry has no such test).
-  double max_translation_m = 0.15;
-  double max_rotation_deg = 15.0;
-};
 
 /// Throws ConfigError naming the field when a value is out of range.
 void validate(const BaselineConfig& config);

@@ -4,6 +4,7 @@
 ekfslam_add_module(benchmark
   SOURCES sequences.cpp job_runner.cpp aggregate.cpp tables.cpp suite.cpp paper_table1.cpp
           consistency_study.cpp
-  DEPS ekfslam::config ekfslam::pipeline ekfslam::eval ekfslam::report ekfslam::sim ekfslam::io
+  DEPS ekfslam::config ekfslam::methods ekfslam::pipeline ekfslam::eval ekfslam::report ekfslam::sim ekfslam::io
        ekfslam::core
-       nlohmann_json::nlohmann_json Threads::Threads)
+       nlohmann_json::nlohmann_json Threads::Threads
+  COMPONENT tools)

@@ -7,6 +7,7 @@
 #include "ekfslam/benchmark/parallel_for.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
 
 namespace ekfslam::benchmark {
@@ -18,7 +19,7 @@ std::vector<Job> plan_jobs(std::size_t sequences, const std::vector<std::string>
   require_config(runs >= 1, "benchmark runs", ">= 1", static_cast<double>(runs));
   std::vector<bool> seeded;
   for (const std::string& method : methods) {
-    seeded.push_back(pipeline::method_uses_seed(method));  // throws for an unknown one
+    seeded.push_back(methods::method_uses_seed(method));  // throws for an unknown one
   }
   std::vector<Job> jobs;
   for (std::size_t s = 0; s < sequences; ++s) {
@@ -51,7 +52,7 @@ JobResult run_job(const Sequence& sequence, const Job& job, const RunnerOptions&
     const pipeline::FrameRange all;
     const core::Pose T0 = pipeline::initial_pose(*dataset, all.begin, cfg.method.pipeline);
     const auto estimator =
-        pipeline::make_estimator(job.method, cfg.method, T0, job.seed.value_or(0));
+        methods::make_estimator(job.method, cfg.method, T0, job.seed.value_or(0));
     pipeline::RunWriter writer(result.run_dir);
     result.summary = pipeline::run_sequence(*dataset, *estimator, all, writer);
     nlohmann::json extra = pipeline::dataset_provenance(*dataset);  // for `ekfslam report`

@@ -5,6 +5,7 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/io/output_folder.hpp"
+#include "ekfslam/methods/methods.hpp"
 
 namespace ekfslam::benchmark {
 
@@ -61,10 +62,10 @@ std::vector<std::string> suite_names() {
 SuiteReport run_suite(const std::string& suite, SuiteOptions options,
                       const JobCallback& on_finished) {
   if (options.methods.empty()) {
-    options.methods = suite == "paper-table1" ? paper_table1_methods() : pipeline::method_names();
+    options.methods = suite == "paper-table1" ? paper_table1_methods() : methods::method_names();
   }
   for (const std::string& method : options.methods) {
-    pipeline::method_uses_seed(method);  // throws ConfigError naming the known methods
+    methods::method_uses_seed(method);  // throws ConfigError naming the known methods
   }
   require_config(options.runs >= 1, "--runs", ">= 1", static_cast<double>(options.runs));
   require_config(options.parallel_jobs >= 1, "--jobs", ">= 1",

@@ -34,7 +34,7 @@ struct SimulatedSequences {
 
 struct SuiteOptions {
   std::filesystem::path data_dir;    ///< where the real suite looks for sequences
-  std::vector<std::string> methods;  ///< empty: every method (pipeline::method_names())
+  std::vector<std::string> methods;  ///< empty: every method (methods::method_names())
   std::size_t runs = 3;              ///< seeds 0 … runs−1 of each method with randomness
   std::size_t parallel_jobs = 2;
   std::filesystem::path out_dir;  ///< the tables; the runs in out_dir/runs/

@@ -1,4 +1,5 @@
 ekfslam_add_module(pipeline
   SOURCES estimator.cpp vro_estimator.cpp ekf_slam.cpp run_sequence.cpp run_writer.cpp
-          world_pose_covariance.cpp baseline_estimator.cpp
-  DEPS ekfslam::filter ekfslam::frontend ekfslam::baseline ekfslam::io ekfslam::core nlohmann_json::nlohmann_json)
+          world_pose_covariance.cpp map_features.cpp
+  DEPS ekfslam::filter ekfslam::frontend ekfslam::baseline_config ekfslam::io ekfslam::core
+       nlohmann_json::nlohmann_json)

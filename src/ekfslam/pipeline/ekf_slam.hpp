@@ -17,6 +17,7 @@
 #include "ekfslam/filter/map_management.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
+#include "ekfslam/pipeline/map_features.hpp"
 #include "ekfslam/pipeline/world_pose_covariance.hpp"
 
 namespace ekfslam::pipeline {
@@ -49,6 +50,7 @@ class EkfSlamEstimator : public Estimator {
 
   std::string name() const override { return with_reset_ ? "ekf-fr" : "ekf"; }
   StepResult process(const io::Frame& frame) override;
+  std::vector<MapFeature> map() const override { return map_features(state_); }
 
   /// The same step for features extracted elsewhere (the feature-level simulation,
   /// sim/feature_simulation.hpp), observed by `camera` at `timestamp`: process(frame) is

@@ -99,6 +99,15 @@ struct StepResult {
   bool odometry_failed() const { return vro_failed && !repeated_frame(); }
 };
 
+/// A map feature with its uncertainty, for a snapshot of the map (Estimator::map()).
+struct MapFeature {
+  std::uint64_t id = 0;
+  Vec3 p_world_feature = Vec3::Zero();  ///< x̂_k|k [m]
+  /// Its 3×3 block of the filter covariance [m²]: within the current filter process (the
+  /// map starts anew at a reset; the drift before it is not included).
+  Mat3 covariance = Mat3::Zero();
+};
+
 class Estimator {
  public:
   virtual ~Estimator() = default;
@@ -106,6 +115,9 @@ class Estimator {
   virtual std::string name() const = 0;
   /// Processes the next frame of the sequence.
   virtual StepResult process(const io::Frame& frame) = 0;
+  /// The map after the last step, in state order: the EKF methods' features; empty for the
+  /// methods without a map.
+  [[nodiscard]] virtual std::vector<MapFeature> map() const { return {}; }
 
   /// Whether process() fills the per-feature data of its result (StepResult::
   /// vro_inlier_pixels, FilterDiagnostics::features) for the visualization. Off by default:

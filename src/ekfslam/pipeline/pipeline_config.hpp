@@ -1,7 +1,7 @@
 #pragma once
 // Configuration of the estimators as a whole.
 
-#include "ekfslam/baseline/rgbd_odometry.hpp"
+#include "ekfslam/baseline/baseline_config.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 

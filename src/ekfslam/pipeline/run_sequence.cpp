@@ -8,20 +8,11 @@
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
-#include "ekfslam/pipeline/baseline_estimator.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 #include "ekfslam/pipeline/vro_estimator.hpp"
 
 namespace ekfslam::pipeline {
 namespace {
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) {
-    out += (out.empty() ? "" : ", ") + n;
-  }
-  return out;
-}
 
 /// The median of the positive differences of consecutive timestamps of frames [begin, end);
 /// 0 when there is none.
@@ -51,21 +42,15 @@ std::size_t frames_dropped(double dt_s, double period_s) {
 }
 
 std::vector<std::string> method_names() {
-  std::vector<std::string> names = {"vro", "ekf", "ekf-fr"};
-  for (const std::string& baseline : baseline::baseline_method_names()) {
-    names.push_back(baseline);
-  }
-  return names;
+  return {"vro", "ekf", "ekf-fr"};
 }
 
-bool method_uses_seed(const std::string& method) {
-  if (method == "vro" || method == "ekf" || method == "ekf-fr") {
-    return true;
+ConfigError unknown_method(const std::string& method, const std::vector<std::string>& known) {
+  std::string names;
+  for (const std::string& name : known) {
+    names += (names.empty() ? "" : ", ") + name;
   }
-  if (baseline::parse_baseline_method(method)) {
-    return false;
-  }
-  throw ConfigError("unknown method '" + method + "' (known: " + joined(method_names()) + ")");
+  return ConfigError("unknown method '" + method + "' (known: " + names + ")");
 }
 
 std::unique_ptr<Estimator> make_estimator(const std::string& method, const MethodConfig& config,
@@ -77,13 +62,14 @@ std::unique_ptr<Estimator> make_estimator(const std::string& method, const Metho
     return std::make_unique<EkfSlamEstimator>(config.vro, config.ekf, T_world_cam0, seed,
                                               method == "ekf-fr");
   }
-  if (const auto kind = baseline::parse_baseline_method(method)) {
-    const frontend::FeatureConfig& features = config.vro.features;
-    return std::make_unique<BaselineEstimator>(
-        *kind, config.baseline,
-        baseline::BaselineInput{features.intensity, features.min_confidence_ratio}, T_world_cam0);
-  }
-  throw ConfigError("unknown method '" + method + "' (known: " + joined(method_names()) + ")");
+  throw unknown_method(method, method_names());
+}
+
+core::Pose mounting_pose(const PipelineConfig& config) {
+  core::Pose T;
+  T.q = core::quat_from_rotation_vector(
+      Vec3(config.mounting_tilt_deg * std::numbers::pi / 180.0, 0.0, 0.0));
+  return T;
 }
 
 core::Pose initial_pose(const io::Dataset& dataset, std::size_t first_frame,
@@ -98,10 +84,7 @@ core::Pose initial_pose(const io::Dataset& dataset, std::size_t first_frame,
       return nearest->T_world_cam;
     }
   }
-  core::Pose T;
-  T.q = core::quat_from_rotation_vector(
-      Vec3(config.mounting_tilt_deg * std::numbers::pi / 180.0, 0.0, 0.0));
-  return T;
+  return mounting_pose(config);
 }
 
 FrameRange parse_frame_range(const std::string& text) {

@@ -8,27 +8,30 @@
 #include <string>
 #include <vector>
 
+#include "ekfslam/core/error.hpp"
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
 #include "ekfslam/pipeline/pipeline_config.hpp"
 
 namespace ekfslam::pipeline {
 
-/// The methods `ekfslam run --method` accepts: vro, ekf, ekf-fr, then the OpenCV baselines.
+/// The estimators of this module: vro, ekf, ekf-fr (methods/methods.hpp adds the OpenCV
+/// baselines).
 std::vector<std::string> method_names();
 
-/// Whether a method draws random numbers (vro, ekf, ekf-fr: its runs differ by seed) or is
-/// deterministic (the baselines ignore the seed). Throws ConfigError for an unknown method.
-bool method_uses_seed(const std::string& method);
+/// ConfigError "unknown method 'METHOD' (known: a, b, ...)".
+ConfigError unknown_method(const std::string& method, const std::vector<std::string>& known);
 
-/// Builds the estimator of `method`; throws ConfigError naming the known methods for an
-/// unknown one, and for an invalid configuration.
+/// Builds the estimator of `method` (one of method_names()); throws ConfigError naming the
+/// known methods for an unknown one, and for an invalid configuration.
 std::unique_ptr<Estimator> make_estimator(const std::string& method, const MethodConfig& config,
                                           const core::Pose& T_world_cam0, std::uint64_t seed);
 
+/// The first pose without ground truth: identity rotated by the mounting tilt (SPEC §1).
+core::Pose mounting_pose(const PipelineConfig& config);
+
 /// The pose of frame `first_frame`: the ground-truth pose at its timestamp when the dataset
-/// has ground truth there (so trajectories are directly comparable), else identity rotated
-/// by the mounting tilt (SPEC §1).
+/// has ground truth there (so trajectories are directly comparable), else mounting_pose().
 core::Pose initial_pose(const io::Dataset& dataset, std::size_t first_frame,
                         const PipelineConfig& config);
 

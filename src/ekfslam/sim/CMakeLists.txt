@@ -11,4 +11,5 @@ ekfslam_add_module(sim
     simulation.cpp
     loop_renderer.cpp
     feature_simulation.cpp
-  DEPS ekfslam::io ekfslam::feature_types ekfslam::camera ekfslam::core embree opencv_core opencv_imgproc)
+  DEPS ekfslam::io ekfslam::feature_types ekfslam::camera ekfslam::core embree opencv_core opencv_imgproc
+  COMPONENT sim)

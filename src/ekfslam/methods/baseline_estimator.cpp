@@ -1,6 +1,6 @@
-#include "ekfslam/pipeline/baseline_estimator.hpp"
+#include "ekfslam/methods/baseline_estimator.hpp"
 
-namespace ekfslam::pipeline {
+namespace ekfslam::methods {
 
 BaselineEstimator::BaselineEstimator(baseline::RgbdOdometryKind kind,
                                      const baseline::BaselineConfig& config,
@@ -8,10 +8,10 @@ BaselineEstimator::BaselineEstimator(baseline::RgbdOdometryKind kind,
                                      const core::Pose& T_world_cam0)
     : odometry_(kind, config, input), T_world_cam_(T_world_cam0) {}
 
-StepResult BaselineEstimator::process(const io::Frame& frame) {
+pipeline::StepResult BaselineEstimator::process(const io::Frame& frame) {
   const baseline::RgbdOdometryStep odometry = odometry_.process(frame);
   T_world_cam_ = core::compose(T_world_cam_, odometry.T_prev_cur);
-  StepResult step;
+  pipeline::StepResult step;
   step.timestamp = frame.timestamp;
   step.T_world_cam = T_world_cam_;
   step.vro_failed = odometry.status == baseline::RgbdOdometryStatus::failed;
@@ -20,4 +20,4 @@ StepResult BaselineEstimator::process(const io::Frame& frame) {
   return step;
 }
 
-}  // namespace ekfslam::pipeline
+}  // namespace ekfslam::methods

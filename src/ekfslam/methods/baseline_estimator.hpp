@@ -6,9 +6,9 @@
 #include "ekfslam/baseline/rgbd_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
 
-namespace ekfslam::pipeline {
+namespace ekfslam::methods {
 
-class BaselineEstimator : public Estimator {
+class BaselineEstimator : public pipeline::Estimator {
  public:
   /// `T_world_cam0` is the pose of the first frame. Throws ConfigError on an invalid
   /// configuration.
@@ -16,11 +16,11 @@ class BaselineEstimator : public Estimator {
                     const baseline::BaselineInput& input, const core::Pose& T_world_cam0);
 
   std::string name() const override { return baseline::method_name(odometry_.kind()); }
-  StepResult process(const io::Frame& frame) override;
+  pipeline::StepResult process(const io::Frame& frame) override;
 
  private:
   baseline::RgbdFrameOdometry odometry_;
   core::Pose T_world_cam_;
 };
 
-}  // namespace ekfslam::pipeline
+}  // namespace ekfslam::methods

@@ -1,5 +1,5 @@
-// The OpenCV baselines behind the Estimator interface: the same frame convention, first
-// pose and failure flags as our methods.
+// Every method by name, and the OpenCV baselines behind the Estimator interface: the same
+// frame convention, first pose and failure flags as our methods.
 
 #include <gtest/gtest.h>
 
@@ -9,13 +9,22 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
+#include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
 #include "support/box_room.hpp"
 #include "support/test_data.hpp"
 
-namespace ekfslam::pipeline {
+namespace ekfslam::methods {
 namespace {
+
+using pipeline::FrameRange;
+using pipeline::initial_pose;
+using pipeline::MethodConfig;
+using pipeline::PipelineConfig;
+using pipeline::RunSummary;
+using pipeline::RunWriter;
+using pipeline::StepResult;
 
 // Frames k = 0..3 of the box room along a path that starts at a pose far from identity
 // (turned 20° right, shifted) and moves 3 cm per frame along the camera's own x and z.
@@ -119,4 +128,4 @@ TEST(EveryMethod, Tracks30FramesOf7Scenes) {
 }
 
 }  // namespace
-}  // namespace ekfslam::pipeline
+}  // namespace ekfslam::methods

@@ -1,0 +1,27 @@
+# The packages of the core, then those of each component that is built (EkfslamOptions.cmake).
+# ekfslamConfig.cmake.in finds the same ones for a downstream project.
+
+set(EKFSLAM_OPENCV_COMPONENTS core imgproc imgcodecs features2d)
+if(EKFSLAM_BUILD_BASELINES)
+  list(APPEND EKFSLAM_OPENCV_COMPONENTS calib3d rgbd)
+endif()
+if(EKFSLAM_BUILD_APPS)
+  list(APPEND EKFSLAM_OPENCV_COMPONENTS videoio)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS ${EKFSLAM_OPENCV_COMPONENTS})
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+if(EKFSLAM_BUILD_SIM)
+  find_package(embree 3 REQUIRED)
+endif()
+if(EKFSLAM_BUILD_APPS)
+  find_package(Threads REQUIRED)
+  find_package(CLI11 REQUIRED)
+endif()
+if(EKFSLAM_BUILD_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+endif()
