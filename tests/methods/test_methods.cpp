@@ -45,7 +45,7 @@ TEST(EveryMethod, StartsAtTheFirstPoseAndMovesInTheWorldFrame) {
   const camera::PinholeCamera camera(test::box_room_intrinsics());
   const std::vector<core::Pose> path = box_room_path();
   for (const std::string& method : method_names()) {
-    const auto estimator = make_estimator(method, MethodConfig{}, path[0], 0);
+    const auto estimator = methods::make_estimator(method, MethodConfig{}, path[0], 0);
     EXPECT_EQ(estimator->name(), method);
     StepResult step;
     for (std::size_t k = 0; k < path.size(); ++k) {
@@ -75,11 +75,11 @@ TEST(Baselines, AreDeterministicAndIgnoreTheSeed) {
   for (const std::string& method : method_names()) {
     EXPECT_EQ(method_uses_seed(method), method.rfind("cv-", 0) != 0) << method;
   }
-  EXPECT_THROW(method_uses_seed("slam9000"), ConfigError);
+  EXPECT_THROW((void)method_uses_seed("slam9000"), ConfigError);
   const camera::PinholeCamera camera(test::box_room_intrinsics());
   const std::vector<core::Pose> path = box_room_path();
-  const auto a = make_estimator("cv-icp", MethodConfig{}, path[0], 1);
-  const auto b = make_estimator("cv-icp", MethodConfig{}, path[0], 2);
+  const auto a = methods::make_estimator("cv-icp", MethodConfig{}, path[0], 1);
+  const auto b = methods::make_estimator("cv-icp", MethodConfig{}, path[0], 2);
   for (const core::Pose& T : path) {
     const io::Frame frame = test::render_box_room(camera, T);
     EXPECT_EQ(a->process(frame).T_world_cam.t, b->process(frame).T_world_cam.t);
@@ -89,7 +89,7 @@ TEST(Baselines, AreDeterministicAndIgnoreTheSeed) {
 TEST(Baselines, AFailedStepKeepsThePoseAndIsFlagged) {
   const camera::PinholeCamera camera(test::box_room_intrinsics());
   const std::vector<core::Pose> path = box_room_path();
-  const auto estimator = make_estimator("cv-rgbd-icp", MethodConfig{}, path[0], 0);
+  const auto estimator = methods::make_estimator("cv-rgbd-icp", MethodConfig{}, path[0], 0);
   const StepResult first = estimator->process(test::render_box_room(camera, path[0]));
   io::Frame blank = test::render_box_room(camera, path[1]);
   blank.range.setTo(cv::Scalar(0.0f));
@@ -110,8 +110,8 @@ TEST(EveryMethod, Tracks30FramesOf7Scenes) {
   const FrameRange range{0, 30};
   for (const std::string& method : method_names()) {
     test::ScratchDir out("seven_scenes_" + method);
-    const auto estimator =
-        make_estimator(method, MethodConfig{}, initial_pose(*dataset, 0, PipelineConfig{}), 0);
+    const auto estimator = methods::make_estimator(method, MethodConfig{},
+                                                   initial_pose(*dataset, 0, PipelineConfig{}), 0);
     RunWriter writer(out.path());
     const RunSummary summary = run_sequence(*dataset, *estimator, range, writer);
     EXPECT_EQ(summary.steps, 30u) << method;

@@ -2,6 +2,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <initializer_list>
 #include <string>
 
 #include "ekfslam/core/error.hpp"

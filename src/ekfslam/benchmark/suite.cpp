@@ -65,7 +65,7 @@ SuiteReport run_suite(const std::string& suite, SuiteOptions options,
     options.methods = suite == "paper-table1" ? paper_table1_methods() : methods::method_names();
   }
   for (const std::string& method : options.methods) {
-    methods::method_uses_seed(method);  // throws ConfigError naming the known methods
+    (void)methods::method_uses_seed(method);  // throws ConfigError naming the known methods
   }
   require_config(options.runs >= 1, "--runs", ">= 1", static_cast<double>(options.runs));
   require_config(options.parallel_jobs >= 1, "--jobs", ">= 1",
