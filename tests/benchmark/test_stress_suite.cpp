@@ -10,6 +10,7 @@
 #include "ekfslam/benchmark/stress_suite.hpp"
 #include "ekfslam/benchmark/stress_table.hpp"
 #include "ekfslam/benchmark/suite.hpp"
+#include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/sim/scenarios.hpp"
 
@@ -58,7 +59,7 @@ TEST(StressSuite, SimulatedSequencesNameKnownScenariosAndLowerTheFrameRate) {
 }
 
 TEST(StressSuite, RunsEveryMethodByDefault) {
-  EXPECT_EQ(default_methods("stress"), pipeline::method_names());
+  EXPECT_EQ(default_methods("stress"), methods::method_names());
   EXPECT_EQ(default_methods("stress").size(), 7u);  // vro, ekf, ekf-fr and the 4 baselines
   EXPECT_EQ(default_methods("paper-table1"), (std::vector<std::string>{"vro", "ekf", "ekf-fr"}));
 }

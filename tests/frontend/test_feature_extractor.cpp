@@ -476,7 +476,9 @@ TEST(FeatureExtractorAdaptive, AFrameWithTooFewKeypointsIsDetectedAgainMoreSensi
   cv::Mat faint;
   test::blob_texture(43).convertTo(faint, CV_8UC1, 0.1, 115.0);
   const io::Frame frame = test::plane_frame(faint);
-  const FrameFeatures one_pass = FeatureExtractor(FeatureConfig{}).extract(frame);
+  FeatureConfig single;
+  single.min_keypoints = 0;
+  const FrameFeatures one_pass = FeatureExtractor(single).extract(frame);
   EXPECT_EQ(one_pass.detection_passes, 1);
 
   FeatureConfig adaptive;

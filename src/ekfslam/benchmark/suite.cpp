@@ -6,6 +6,7 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/io/output_folder.hpp"
+#include "ekfslam/methods/methods.hpp"
 
 namespace ekfslam::benchmark {
 
@@ -72,7 +73,7 @@ std::vector<std::string> suite_names() {
 }
 
 std::vector<std::string> default_methods(const std::string& suite) {
-  return suite == "paper-table1" ? paper_table1_methods() : pipeline::method_names();
+  return suite == "paper-table1" ? paper_table1_methods() : methods::method_names();
 }
 
 SuiteReport run_suite(const std::string& suite, SuiteOptions options,
@@ -81,7 +82,7 @@ SuiteReport run_suite(const std::string& suite, SuiteOptions options,
     options.methods = default_methods(suite);
   }
   for (const std::string& method : options.methods) {
-    pipeline::method_uses_seed(method);  // throws ConfigError naming the known methods
+    (void)methods::method_uses_seed(method);  // throws ConfigError naming the known methods
   }
   require_config(options.runs >= 1, "--runs", ">= 1", static_cast<double>(options.runs));
   require_config(options.parallel_jobs >= 1, "--jobs", ">= 1",

@@ -1,5 +1,5 @@
-// The OpenCV baselines behind the Estimator interface: the same frame convention, first
-// pose and failure flags as our methods.
+// Every method by name, and the OpenCV baselines behind the Estimator interface: the same
+// frame convention, first pose and failure flags as our methods.
 
 #include <gtest/gtest.h>
 
@@ -9,13 +9,22 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
+#include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
 #include "support/box_room.hpp"
 #include "support/test_data.hpp"
 
-namespace ekfslam::pipeline {
+namespace ekfslam::methods {
 namespace {
+
+using pipeline::FrameRange;
+using pipeline::initial_pose;
+using pipeline::MethodConfig;
+using pipeline::PipelineConfig;
+using pipeline::RunSummary;
+using pipeline::RunWriter;
+using pipeline::StepResult;
 
 // Frames k = 0..3 of the box room along a path that starts at a pose far from identity
 // (turned 20° right, shifted) and moves 3 cm per frame along the camera's own x and z.
@@ -36,7 +45,7 @@ TEST(EveryMethod, StartsAtTheFirstPoseAndMovesInTheWorldFrame) {
   const camera::PinholeCamera camera(test::box_room_intrinsics());
   const std::vector<core::Pose> path = box_room_path();
   for (const std::string& method : method_names()) {
-    const auto estimator = make_estimator(method, MethodConfig{}, path[0], 0);
+    const auto estimator = methods::make_estimator(method, MethodConfig{}, path[0], 0);
     EXPECT_EQ(estimator->name(), method);
     StepResult step;
     for (std::size_t k = 0; k < path.size(); ++k) {
@@ -66,11 +75,11 @@ TEST(Baselines, AreDeterministicAndIgnoreTheSeed) {
   for (const std::string& method : method_names()) {
     EXPECT_EQ(method_uses_seed(method), method.rfind("cv-", 0) != 0) << method;
   }
-  EXPECT_THROW(method_uses_seed("slam9000"), ConfigError);
+  EXPECT_THROW((void)method_uses_seed("slam9000"), ConfigError);
   const camera::PinholeCamera camera(test::box_room_intrinsics());
   const std::vector<core::Pose> path = box_room_path();
-  const auto a = make_estimator("cv-icp", MethodConfig{}, path[0], 1);
-  const auto b = make_estimator("cv-icp", MethodConfig{}, path[0], 2);
+  const auto a = methods::make_estimator("cv-icp", MethodConfig{}, path[0], 1);
+  const auto b = methods::make_estimator("cv-icp", MethodConfig{}, path[0], 2);
   for (const core::Pose& T : path) {
     const io::Frame frame = test::render_box_room(camera, T);
     EXPECT_EQ(a->process(frame).T_world_cam.t, b->process(frame).T_world_cam.t);
@@ -80,7 +89,7 @@ TEST(Baselines, AreDeterministicAndIgnoreTheSeed) {
 TEST(Baselines, AFailedStepKeepsThePoseAndIsFlagged) {
   const camera::PinholeCamera camera(test::box_room_intrinsics());
   const std::vector<core::Pose> path = box_room_path();
-  const auto estimator = make_estimator("cv-rgbd-icp", MethodConfig{}, path[0], 0);
+  const auto estimator = methods::make_estimator("cv-rgbd-icp", MethodConfig{}, path[0], 0);
   const StepResult first = estimator->process(test::render_box_room(camera, path[0]));
   io::Frame blank = test::render_box_room(camera, path[1]);
   blank.range.setTo(cv::Scalar(0.0f));
@@ -101,8 +110,8 @@ TEST(EveryMethod, Tracks30FramesOf7Scenes) {
   const FrameRange range{0, 30};
   for (const std::string& method : method_names()) {
     test::ScratchDir out("seven_scenes_" + method);
-    const auto estimator =
-        make_estimator(method, MethodConfig{}, initial_pose(*dataset, 0, PipelineConfig{}), 0);
+    const auto estimator = methods::make_estimator(method, MethodConfig{},
+                                                   initial_pose(*dataset, 0, PipelineConfig{}), 0);
     RunWriter writer(out.path());
     const RunSummary summary = run_sequence(*dataset, *estimator, range, writer);
     EXPECT_EQ(summary.steps, 30u) << method;
@@ -119,4 +128,4 @@ TEST(EveryMethod, Tracks30FramesOf7Scenes) {
 }
 
 }  // namespace
-}  // namespace ekfslam::pipeline
+}  // namespace ekfslam::methods
