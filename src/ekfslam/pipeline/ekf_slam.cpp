@@ -124,19 +124,7 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
         inliers = reset_and_rerun(camera, vro, previous, icm, diag);
         diag.reset_reason = "consistency";
       } else if (with_reset_ && config_.odometry_check && !agrees_with_odometry(diag)) {
-        // Beyond the paper: the map moved the pose further than the odometry supports. The
-        // new process starts where the odometry puts step k−1.
-        const ProcessStart odometry_start{
-            odometry_previous.pose(),
-            world_covariance_.of(odometry_previous.pose(), odometry_previous.covariance())};
-        if (vro.ok()) {
-          inliers = reset_and_rerun(camera, vro, odometry_start, icm, diag);
-        } else {
-          hold_at(camera, odometry_start, vro, diag);
-          icm = {};
-          inliers.clear();
-        }
-        diag.reset_reason = "odometry";
+        inliers = reset_to_odometry(camera, vro, odometry_previous, icm, diag);  // beyond the paper
       }
     }
     if (restart_if_unhealthy(camera, vro, T_world_previous, diag)) {  // SPEC §8
@@ -326,6 +314,26 @@ bool EkfSlamEstimator::agrees_with_odometry(FilterDiagnostics& diag) const {
   diag.odometry_d2 =
       odometry_.squared_distance(state_.T_world_cam(), state_.P.topLeftCorner<7, 7>());
   return diag.odometry_d2 < odometry_gate_;
+}
+
+std::vector<std::size_t> EkfSlamEstimator::reset_to_odometry(
+    const camera::PinholeCamera& camera, const frontend::VroResult& vro,
+    const OdometryChain& odometry_previous, filter::IndividualCompatibilityResult& icm,
+    FilterDiagnostics& diag) {
+  // The map moved the pose further than the odometry supports: the new process starts where
+  // the odometry puts step k−1.
+  const ProcessStart start{
+      odometry_previous.pose(),
+      world_covariance_.of(odometry_previous.pose(), odometry_previous.covariance())};
+  std::vector<std::size_t> inliers;
+  if (vro.ok()) {
+    inliers = reset_and_rerun(camera, vro, start, icm, diag);
+  } else {
+    hold_at(camera, start, vro, diag);
+    icm = {};
+  }
+  diag.reset_reason = "odometry";
+  return inliers;
 }
 
 void EkfSlamEstimator::hold_at(const camera::PinholeCamera& camera, const ProcessStart& start,

@@ -106,6 +106,13 @@ class EkfSlamEstimator : public Estimator {
                              const std::vector<std::size_t>& inliers, FilterDiagnostics& diag);
   // Beyond the paper: whether the pose agrees with the process's VRO chain.
   bool agrees_with_odometry(FilterDiagnostics& diag) const;
+  // The odometry check failed at step k: a new process at the chain's pose of step k−1
+  // (`odometry_previous`), then step k again (or hold_at() when VRO failed); its inliers.
+  std::vector<std::size_t> reset_to_odometry(const camera::PinholeCamera& camera,
+                                             const frontend::VroResult& vro,
+                                             const OdometryChain& odometry_previous,
+                                             filter::IndividualCompatibilityResult& icm,
+                                             FilterDiagnostics& diag);
   // A VRO failure whose update the odometry check rejects: a new process at `start`, no
   // map (the next good frame resets from there).
   void hold_at(const camera::PinholeCamera& camera, const ProcessStart& start,
