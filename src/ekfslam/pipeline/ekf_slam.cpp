@@ -214,7 +214,9 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
   auto t = core::now();
   // SPEC §4.B: prediction and individually compatible matches.
   filter::predict(state_, vro.T_prev_cur, vro.covariance);
-  odometry_.advance(vro.T_prev_cur, vro.covariance);
+  if (config_.odometry_check) {
+    odometry_.advance(vro.T_prev_cur, vro.covariance);  // only the check reads the chain
+  }
   icm = filter::find_individually_compatible_matches(
       state_, map_descriptors_, vro_.current_features(), camera, config_.icm, config_.update);
   // SPEC §6: every feature counts one more step out of view, and those predicted visible
