@@ -13,3 +13,4 @@ ekf:
   min_icms_for_update: 0   # SPEC §4.E literally: every ICM gated as an HII against the prior
   min_liis_for_update: 0   # ... also when the in-filter RANSAC finds no consensus
   odometry_check: false    # the NIS test alone decides a reset
+  frame: world             # SPEC §3's world-frame state, not re-anchored

@@ -38,6 +38,7 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_EQ(ekf.min_liis_for_update, 0u);
   EXPECT_FALSE(ekf.odometry_check);  // (off by default too)
   EXPECT_FALSE(ekf.observe_range);
+  EXPECT_EQ(ekf.frame, pipeline::FilterFrame::world);
   EXPECT_EQ(ekf.consistency.bounds, filter::ConsistencyBounds::paper);
   // The paper's parameters themselves are the defaults.
   EXPECT_EQ(ekf.update.pixel_sigma_px, defaults.method.ekf.update.pixel_sigma_px);

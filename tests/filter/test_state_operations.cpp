@@ -1,12 +1,15 @@
-// predict, add_features, remove_features and normalize_quaternion against their dense
-// textbook forms.
+// predict, add_features, remove_features, normalize_quaternion and reanchor against their
+// dense textbook forms.
 
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "ekfslam/core/quaternion.hpp"
+#include "ekfslam/filter/ekf_update.hpp"
 #include "ekfslam/filter/feature_initialization.hpp"
 #include "ekfslam/filter/motion_model.hpp"
 #include "ekfslam/filter/state_operations.hpp"
@@ -217,6 +220,127 @@ TEST(NormalizeQuaternion, AppliesTheNormalizationJacobianToP) {
     // The norm direction is gone from the q block.
     const Quat q = state.x.segment<4>(kQuatOffset);
     EXPECT_LT((state.P.block<4, 4>(kQuatOffset, kQuatOffset) * q).norm(), 1e-15);
+  }
+}
+
+// A robocentric state: random_state() with an origin block (a random pose) after the
+// features and a random dense P over all of it.
+EkfState random_robocentric_state(core::RandomSource& rng, std::size_t m) {
+  EkfState state = test::random_state(rng, m);
+  const Eigen::Index n = state.dimension();
+  state.x.conservativeResize(n + kOriginSize);
+  state.x.tail<kOriginSize>() = to_vector(test::random_pose(rng));
+  state.has_origin = true;
+  state.P = test::random_covariance(rng, n + kOriginSize);
+  return state;
+}
+
+TEST(Reanchor, ExpressesTheMapInTheCameraFrameWithTheDenseJacobian) {
+  core::RandomSource rng(208);
+  for (int s = 0; s < kSamples; ++s) {
+    for (const bool with_origin : {false, true}) {
+      EkfState state = with_origin ? random_robocentric_state(rng, 5) : test::random_state(rng, 5);
+      const EkfState before = state;
+      const core::Pose T = reanchor(state);
+
+      // Dense: x′ = g(x) = [identity pose; Rᵀ (f_i − r) ...; o ⊕ T], P′ = J P Jᵀ, J = ∂g/∂x.
+      const Eigen::Index features_end = feature_offset(before.feature_count());
+      const auto g = [&](const VecX& x) -> VecX {
+        const core::Pose pose = pose_of(x);
+        VecX out(x.size());
+        out.head<7>() = to_vector(core::Pose{});
+        for (Eigen::Index c = 7; c < features_end; c += 3) {
+          out.segment<3>(c) = core::rotate_inverse(pose.q, x.segment<3>(c) - pose.t);
+        }
+        if (with_origin) {
+          out.tail<7>() = to_vector(propagate_pose(pose_from_vector(x.tail<7>()), pose));
+        }
+        return out;
+      };
+      const MatX J = numerical_jacobian(g, before.x);
+      EXPECT_EQ(to_vector(T), before.x.head<7>());
+      EXPECT_TRUE(state.x.isApprox(g(before.x), 1e-14));
+      EXPECT_LT(max_abs_diff(state.P, J * before.P * J.transpose()), 1e-8);
+      EXPECT_TRUE(state.P.topRows<7>().isZero(0.0));
+      EXPECT_TRUE(exactly_symmetric(state.P));
+      EXPECT_EQ(state.has_origin, with_origin);
+      ASSERT_EQ(state.feature_count(), before.feature_count());
+      for (std::size_t i = 0; i < state.feature_count(); ++i) {
+        EXPECT_EQ(state.features[i].id, before.features[i].id);
+      }
+    }
+  }
+}
+
+TEST(Robocentric, PredictAddRemoveAndNormalizeKeepTheOriginBlockLast) {
+  core::RandomSource rng(210);
+  EkfState state = random_robocentric_state(rng, 3);
+  const Vec7 origin = state.x.tail<7>();
+
+  // predict: the origin's cross-covariance with the pose is F P_so, its own block untouched.
+  const core::Pose u{rng.normal_vec3(0.1), core::quat_from_rotation_vector(rng.normal_vec3(0.05))};
+  EkfState predicted = state;
+  ASSERT_TRUE(predict(predicted, u, Mat7::Identity() * 1e-4));
+  Mat7 F;
+  static_cast<void>(propagate_pose(state.T_world_cam(), u, &F));
+  const Eigen::Index o = state.origin_offset();
+  EXPECT_LT((predicted.P.block<7, 7>(0, o) - F * state.P.block<7, 7>(0, o)).norm(), 1e-12);
+  EXPECT_EQ(Mat7(predicted.P.block<7, 7>(o, o)), Mat7(state.P.block<7, 7>(o, o)));
+  EXPECT_TRUE(exactly_symmetric(predicted.P));
+
+  // add_features: the new features go before the origin; their cross-covariance with it is
+  // J_pose P_so, everything else of the old P is kept.
+  EkfState added = state;
+  NewFeature nf;
+  nf.p_cam = test::random_point_in_view(rng);
+  nf.cov_pcam = Mat3::Identity() * 1e-4;
+  const std::size_t index = add_feature(added, nf);
+  ASSERT_EQ(added.dimension(), state.dimension() + 3);
+  ASSERT_EQ(added.dimension(), added.expected_dimension());
+  EXPECT_EQ(added.x.tail<7>(), origin);
+  const Eigen::Index c = feature_offset(index);
+  const Eigen::Index o2 = added.origin_offset();
+  EXPECT_EQ(o2, o + 3);
+  Mat37 J_pose;
+  static_cast<void>(feature_from_camera_point(state.T_world_cam(), nf.p_cam, &J_pose));
+  EXPECT_LT((added.P.block<3, 7>(c, o2) - J_pose * state.P.block<7, 7>(0, o)).norm(), 1e-12);
+  EXPECT_EQ(Mat7(added.P.block<7, 7>(o2, o2)), Mat7(state.P.block<7, 7>(o, o)));
+  EXPECT_EQ(added.P.topLeftCorner(o, o), state.P.topLeftCorner(o, o));
+  EXPECT_EQ(added.P.block(0, o2, o, 7), state.P.block(0, o, o, 7));
+  EXPECT_TRUE(exactly_symmetric(added.P));
+
+  // remove_features: the origin block stays last with its values.
+  EkfState removed = added;
+  const std::vector<std::size_t> first{0};
+  remove_features(removed, first);
+  ASSERT_EQ(removed.dimension(), removed.expected_dimension());
+  EXPECT_EQ(removed.x.tail<7>(), origin);
+  EXPECT_EQ(Mat7(removed.P.bottomRightCorner<7, 7>()), Mat7(added.P.bottomRightCorner<7, 7>()));
+
+  // normalize_quaternion: the origin's quaternion too.
+  EkfState scaled = state;
+  scaled.x.segment<4>(o + kQuatOffset) *= 1.1;
+  normalize_quaternion(scaled);
+  EXPECT_NEAR(scaled.x.segment<4>(o + kQuatOffset).norm(), 1.0, 1e-15);
+  EXPECT_TRUE(scaled.origin().q.isApprox(state.origin().q, 1e-15));
+}
+
+TEST(Reanchor, KeepsEveryObservationPredictionAndItsCovariance) {
+  // The camera sees the same points with the same uncertainty: only the frame changed.
+  core::RandomSource rng(209);
+  const camera::PinholeCamera camera = test::sr4000_camera();
+  const UpdateConfig config;
+  for (int s = 0; s < kSamples; ++s) {
+    EkfState state = random_robocentric_state(rng, 4);
+    const EkfState before = state;
+    static_cast<void>(reanchor(state));
+    for (std::size_t i = 0; i < state.feature_count(); ++i) {
+      const std::optional<PredictedObservation> a = predict_observation(before, i, camera, config);
+      const std::optional<PredictedObservation> b = predict_observation(state, i, camera, config);
+      ASSERT_TRUE(a && b);
+      EXPECT_LT((a->pixel - b->pixel).norm(), 1e-9);
+      EXPECT_LT((a->S - b->S).norm(), 1e-9 * a->S.norm());
+    }
   }
 }
 

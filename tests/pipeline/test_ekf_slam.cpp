@@ -73,6 +73,51 @@ TEST_F(EkfOnWall, BothMethodsTrackTheWallAndReportTheirStages) {
   }
 }
 
+TEST_F(EkfOnWall, TheRobocentricFrameTracksAndReportsTheMapInTheWorld) {
+  // ekf.frame: robocentric re-anchors the state at every step; the poses, their covariance
+  // and the map still come out in the world frame, close to the world-frame filter's.
+  MethodConfig robocentric;
+  robocentric.ekf.frame = FilterFrame::robocentric;
+  for (const char* method : {"ekf", "ekf-fr"}) {
+    const auto dataset = io::open_dataset(dir_->path() / "wall");
+    const auto world = make_estimator(method, {}, initial_pose(*dataset, 0, {}), 0);
+    const auto anchored = make_estimator(method, robocentric, initial_pose(*dataset, 0, {}), 0);
+    Steps w;
+    Steps a;
+    run_sequence(*dataset, *world, {}, w);
+    run_sequence(*dataset, *anchored, {}, a);
+    ASSERT_EQ(a.steps.size(), 20u) << method;
+    EXPECT_LT(final_error(a), 0.04) << method;
+    for (const StepResult& step : a.steps) {  // the state stays healthy (SPEC §8)
+      EXPECT_NE(step.filter->reset_reason, "covariance") << method;
+      EXPECT_NE(step.filter->reset_reason, "non_finite") << method;
+    }
+    for (std::size_t k = 0; k < a.steps.size(); ++k) {
+      EXPECT_LT((a.steps[k].T_world_cam.t - w.steps[k].T_world_cam.t).norm(), 0.02) << k;
+      const double trace_a = a.steps[k].pose_covariance->topLeftCorner<3, 3>().trace();
+      const double trace_w = w.steps[k].pose_covariance->topLeftCorner<3, 3>().trace();
+      EXPECT_GT(trace_a, 0.1 * trace_w) << k;
+      EXPECT_LT(trace_a, 10.0 * trace_w) << k;
+    }
+    std::map<std::uint64_t, MapFeature> world_map;
+    for (const MapFeature& f : world->map()) {
+      world_map[f.id] = f;
+    }
+    std::size_t compared = 0;
+    for (const MapFeature& f : anchored->map()) {
+      const auto it = world_map.find(f.id);
+      if (it == world_map.end()) {
+        continue;
+      }
+      ++compared;
+      EXPECT_LT((f.p_world_feature - it->second.p_world_feature).norm(), 0.05) << f.id;
+      EXPECT_GT(f.covariance.trace(), 0.1 * it->second.covariance.trace()) << f.id;
+      EXPECT_LT(f.covariance.trace(), 10.0 * it->second.covariance.trace()) << f.id;
+    }
+    EXPECT_GT(compared, 10u) << method;
+  }
+}
+
 TEST_F(EkfOnWall, ObservingRangesUpdatesWithTheInliersRangesAndStillTracks) {
   MethodConfig with_range;
   with_range.ekf.observe_range = true;

@@ -114,6 +114,10 @@ void visit_fields(Visitor& v, Config& c) {
     v.flag("odometry_check", e.odometry_check);
     v.number("odometry_check_probability", e.odometry_check_probability, 1e-6, 0.999999);
     v.number("range_gate_probability", e.range_gate_probability, 0.5, 0.999999);
+    v.choice(
+        "frame", e.frame,
+        ChoiceNames<pipeline::FilterFrame>{{"world", pipeline::FilterFrame::world},
+                                           {"robocentric", pipeline::FilterFrame::robocentric}});
   });
 
   filter::ConsistencyConfig& t = e.consistency;

@@ -29,7 +29,7 @@ double relative_asymmetry(const MatX& P) {
 CovarianceHealth check_covariance(EkfState& state, const CovarianceHealthConfig& config) {
   CovarianceHealth health;
   MatX& P = state.P;
-  const Eigen::Index n = feature_offset(state.feature_count());
+  const Eigen::Index n = state.expected_dimension();
   if (state.x.size() != n || P.rows() != n || P.cols() != n) {
     health.issue = CovarianceIssue::wrong_size;
     return health;
@@ -57,7 +57,9 @@ CovarianceHealth check_covariance(EkfState& state, const CovarianceHealthConfig&
   const Quat q_hat = q / q_norm;
   const double s =
       std::max(P.block<4, 4>(kQuatOffset, kQuatOffset).trace(), std::numeric_limits<double>::min());
-  MatX P_test = P;
+  // The pose and the map: a robocentric state's origin block is never observed (it starts
+  // exact, i.e. singular) and is left out.
+  MatX P_test = P.topLeftCorner(state.origin_offset(), state.origin_offset());
   P_test.block<4, 4>(kQuatOffset, kQuatOffset) += s * q_hat * q_hat.transpose();
   const Eigen::LLT<MatX> llt(P_test);
   if (llt.info() != Eigen::Success) {

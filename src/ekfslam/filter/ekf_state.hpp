@@ -8,6 +8,12 @@
 // r, q: the camera pose in the world (T_world_cam, q Hamilton [w, x, y, z]); f_i: feature i,
 // a point in the world. P is the full (7 + 3m)² covariance. features[i] is the bookkeeping of
 // f_i; the three always stay aligned (x.size() == P.rows() == 7 + 3 · features.size()).
+//
+// [extension] A robocentric state (ekf.frame: robocentric, docs/method.md) is expressed in a
+// frame that moves to the camera before every step (reanchor()), and carries one more block
+// after the features, the origin o = [r_o; q_o]: that frame's pose in the frame of the
+// process's first camera (T_start_frame), so that what the map learns about where earlier
+// frames were is kept: x = [r; q; f_1; …; f_m; r_o; q_o], 7 + 3m + 7 entries.
 
 #include <cstddef>
 #include <cstdint>
@@ -46,6 +52,9 @@ inline Vec7 to_vector(const core::Pose& T) {
 inline core::Pose pose_from_vector(const Vec7& v) {
   return core::Pose{v.head<3>(), v.tail<4>()};
 }
+
+/// The origin block's size (robocentric states only, see above).
+inline constexpr Eigen::Index kOriginSize = 7;
 
 /// Feature i's world point in a state vector.
 inline Vec3 feature_of(const VecX& x, std::size_t i) {
@@ -92,8 +101,19 @@ struct EkfState {
   MatX P;                             ///< full covariance of x
   std::vector<FeatureInfo> features;  ///< bookkeeping of f_1 … f_m
   std::uint64_t next_feature_id = 0;  ///< the id the next added feature receives
+  bool has_origin = false;            ///< robocentric: x ends with the origin block
 
   std::size_t feature_count() const { return features.size(); }
+  /// The origin block's first entry (right after the features); valid iff has_origin.
+  Eigen::Index origin_offset() const { return feature_offset(features.size()); }
+  /// The dimension x and P must have: 7 + 3m (+ 7 with the origin).
+  Eigen::Index expected_dimension() const {
+    return feature_offset(features.size()) + (has_origin ? kOriginSize : 0);
+  }
+  /// T_start_frame (robocentric); the identity for a world-frame state.
+  core::Pose origin() const {
+    return has_origin ? pose_from_vector(x.segment<kOriginSize>(origin_offset())) : core::Pose{};
+  }
   Eigen::Index dimension() const { return x.size(); }
   core::Pose T_world_cam() const { return pose_of(x); }
   Vec3 p_world_feature(std::size_t i) const { return feature_of(x, i); }
@@ -104,5 +124,9 @@ struct EkfState {
 /// filter processes when given.
 EkfState make_initial_state(const core::Pose& T_world_cam, const Mat7& P_pose,
                             std::uint64_t next_feature_id = 0);
+
+/// A robocentric state with no features: the pose the identity with covariance P_pose, the
+/// origin the identity too (the frame is the process's first camera) and exact.
+EkfState make_robocentric_state(const Mat7& P_pose, std::uint64_t next_feature_id = 0);
 
 }  // namespace ekfslam::filter

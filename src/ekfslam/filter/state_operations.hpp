@@ -40,8 +40,16 @@ std::size_t add_feature(EkfState& state, const NewFeature& new_feature);
 void remove_features(EkfState& state, std::span<const std::size_t> indices);
 
 /// q ← q / |q| with J = ∂(q/|q|)/∂q = (I − q̂q̂ᵀ)/|q| applied to P's q rows and columns
-/// (P ← J_full P J_fullᵀ, O(m)). P then has the null direction q̂ in its q block.
+/// (P ← J_full P J_fullᵀ, O(m)). P then has the null direction q̂ in its q block. A
+/// robocentric state's origin quaternion is normalized the same way.
 void normalize_quaternion(EkfState& state);
+
+/// [extension] Robocentric re-anchoring (ekf.frame: robocentric, docs/method.md): the state
+/// is re-expressed in the frame of its current camera T = (R, r): every feature becomes
+/// f′ = Rᵀ (f − r), the origin (ekf_state.hpp) o′ = o ⊕ T, the pose the identity, and
+/// P ← J P Jᵀ with J = ∂x′/∂x (zero pose rows: the new pose is exact by definition; its
+/// uncertainty moves into the features and the origin). Returns T. O(m²).
+core::Pose reanchor(EkfState& state);
 
 /// P ← (P + Pᵀ)/2 in place.
 void symmetrize(MatX& P);

@@ -5,6 +5,7 @@
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/filter/motion_model.hpp"
 #include "ekfslam/filter/range_update.hpp"
 #include "ekfslam/filter/state_operations.hpp"
 #include "ekfslam/pipeline/step_from_vro.hpp"
@@ -31,13 +32,14 @@ std::vector<std::size_t> all_indices(std::size_t n) {
 /// step's last search and its inliers (feature indices, the first `lii_count` LIIs, the rest
 /// HIIs), their indices valid in `state`: features added after the search come last.
 std::vector<FeatureRecord> feature_records(const filter::EkfState& state,
+                                           const core::Pose& T_world_frame,
                                            const filter::IndividualCompatibilityResult& icm,
                                            const std::vector<std::size_t>& inlier_features,
                                            std::size_t lii_count) {
   std::vector<FeatureRecord> records(state.feature_count());
   for (std::size_t i = 0; i < records.size(); ++i) {
     records[i].id = state.features[i].id;
-    records[i].p_world_feature = state.p_world_feature(i);
+    records[i].p_world_feature = T_world_frame.transform(state.p_world_feature(i));
   }
   for (const filter::PredictedFeature& visible : icm.predicted_visible) {
     FeatureRecord& record = records[visible.feature];
@@ -107,7 +109,10 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
     // next frame is matched against the reference, across this one. (The step is still
     // flagged: vro_failed, vro_status frozen_frame.)
   } else {
-    const core::Pose T_world_previous = state_.T_world_cam();  // x̂_{k−1|k−1}: resets start here
+    if (robocentric()) {
+      move_frame_to_camera();  // the state in the frame of camera k−1
+    }
+    const core::Pose T_world_previous = world_pose();  // x̂_{k−1|k−1}: resets start here
     const ProcessStart previous{T_world_previous, world_pose_covariance_};
     const OdometryChain odometry_previous = odometry_;  // the chain at k−1
     if (vro.failed()) {
@@ -135,7 +140,7 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
     }
   }
   if (records_features()) {
-    diag.features = feature_records(state_, icm, inliers, diag.liis);
+    diag.features = feature_records(state_, frame_in_world(), icm, inliers, diag.liis);
   }
 
   diag.map_size = state_.feature_count();
@@ -148,18 +153,57 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
   step.ms_per_stage.emplace_back("ekf_update", diag.update_ms);
   step.ms_per_stage.emplace_back("ekf_consistency", diag.consistency_ms);
   step.ms_per_stage.emplace_back("ekf_map", diag.map_ms);
-  step.T_world_cam = state_.T_world_cam();
-  world_pose_covariance_ = world_covariance_.of(step.T_world_cam, state_.P.topLeftCorner<7, 7>());
+  step.T_world_cam = world_pose();
+  world_pose_covariance_ = world_covariance_.of(step.T_world_cam, process_pose_covariance());
   step.pose_covariance = world_pose_covariance_;
   step.filter = std::move(diag);
   return step;
+}
+
+core::Pose EkfSlamEstimator::frame_in_world() const {
+  return robocentric() ? core::compose(T_world_start_, state_.origin()) : core::Pose{};
+}
+
+core::Pose EkfSlamEstimator::world_pose() const {
+  return robocentric() ? core::compose(frame_in_world(), state_.T_world_cam())
+                       : state_.T_world_cam();
+}
+
+Mat7 EkfSlamEstimator::process_pose_covariance() const {
+  if (!robocentric()) {
+    return state_.P.topLeftCorner<7, 7>();
+  }
+  // T_start_cam = o ⊕ T_frame_cam over the joint covariance of [pose; origin], then carried
+  // into world coordinates with the start exact (as a world-frame process treats it).
+  Mat7 F;
+  Mat7 G;
+  const core::Pose T_start_cam =
+      filter::propagate_pose(state_.origin(), state_.T_world_cam(), &F, &G);
+  const Eigen::Index o = state_.origin_offset();
+  Eigen::Matrix<double, 7, 14> J;
+  J << G, F;
+  Eigen::Matrix<double, 14, 14> P_joint;
+  P_joint << state_.P.topLeftCorner<7, 7>(), state_.P.block<7, 7>(0, o), state_.P.block<7, 7>(o, 0),
+      state_.P.block<7, 7>(o, o);
+  return propagate_pose_covariance(T_world_start_, Mat7::Zero(), T_start_cam,
+                                   J * P_joint * J.transpose());
+}
+
+void EkfSlamEstimator::move_frame_to_camera() {
+  static_cast<void>(filter::reanchor(state_));
 }
 
 void EkfSlamEstimator::start_process(const core::Pose& T_world_cam, const Mat7& P_pose,
                                      const frontend::FrameFeatures& features,
                                      const std::vector<std::size_t>& candidates,
                                      const camera::PinholeCamera& camera, FilterDiagnostics& diag) {
-  state_ = filter::make_initial_state(T_world_cam, P_pose, state_.next_feature_id);
+  if (robocentric()) {
+    // The process's frame is its first camera; P_pose is that camera's within it.
+    T_world_start_ = T_world_cam;
+    state_ = filter::make_robocentric_state(P_pose, state_.next_feature_id);
+  } else {
+    state_ = filter::make_initial_state(T_world_cam, P_pose, state_.next_feature_id);
+  }
   odometry_.restart(T_world_cam, P_pose);
   map_descriptors_ =
       frontend::Descriptors(features.descriptors.kind(), features.descriptors.dimension());
@@ -313,8 +357,7 @@ void EkfSlamEstimator::observe_inlier_ranges(const filter::IndividualCompatibili
 }
 
 bool EkfSlamEstimator::agrees_with_odometry(FilterDiagnostics& diag) const {
-  diag.odometry_d2 =
-      odometry_.squared_distance(state_.T_world_cam(), state_.P.topLeftCorner<7, 7>());
+  diag.odometry_d2 = odometry_.squared_distance(world_pose(), process_pose_covariance());
   return diag.odometry_d2 < odometry_gate_;
 }
 

@@ -23,6 +23,12 @@
 
 namespace ekfslam::pipeline {
 
+/// The frame the filter's state is expressed in (docs/method.md, "robocentric frame").
+enum class FilterFrame {
+  world,        ///< SPEC §3: the pose and the features in the world frame
+  robocentric,  ///< [extension] re-anchored at the camera of step k−1 before every step
+};
+
 struct EkfSlamConfig {
   filter::UpdateConfig update;
   filter::IndividualCompatibilityConfig icm;
@@ -52,6 +58,12 @@ struct EkfSlamConfig {
   /// (docs/method.md); false keeps the paper's NIS test alone.
   bool odometry_check = false;
   double odometry_check_probability = 0.999;
+  /// [extension] world keeps SPEC §3's world-frame state; robocentric re-expresses the state
+  /// in the frame of the previous camera before every step (filter::reanchor), so the
+  /// observation model is linearized where the pose is nearly exact and the unobservable
+  /// world pose gains no spurious information; the world pose and covariance are composed
+  /// outside the filter (docs/method.md).
+  FilterFrame frame = FilterFrame::world;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
@@ -65,7 +77,7 @@ class EkfSlamEstimator : public Estimator {
 
   std::string name() const override { return with_reset_ ? "ekf-fr" : "ekf"; }
   StepResult process(const io::Frame& frame) override;
-  std::vector<MapFeature> map() const override { return map_features(state_); }
+  std::vector<MapFeature> map() const override { return map_features(state_, frame_in_world()); }
 
   /// The same step for features extracted elsewhere (the feature-level simulation,
   /// sim/feature_simulation.hpp), observed by `camera` at `timestamp`: process(frame) is
@@ -80,6 +92,16 @@ class EkfSlamEstimator : public Estimator {
     Mat7 world_covariance;
   };
 
+  bool robocentric() const { return config_.frame == FilterFrame::robocentric; }
+  // The camera in the world, and its covariance within the current process (world
+  // coordinates [r, q]): the state's pose itself in the world frame; composed with the
+  // origin and the process start when robocentric.
+  core::Pose world_pose() const;
+  Mat7 process_pose_covariance() const;
+  // The state's frame in the world (the identity for a world-frame state).
+  core::Pose frame_in_world() const;
+  // Robocentric: the filter's frame moves to the current camera (filter::reanchor).
+  void move_frame_to_camera();
   // SPEC §3, §5: a new filter process at T_world_cam with pose covariance P_pose, its map
   // initialized from `features` (the keypoints listed in `candidates`).
   void start_process(const core::Pose& T_world_cam, const Mat7& P_pose,
@@ -143,6 +165,9 @@ class EkfSlamEstimator : public Estimator {
   bool started_ = false;
   bool reset_pending_ = false;  ///< a VRO failure: ekf-fr starts anew at the next good frame
   filter::EkfState state_;
+  /// Robocentric: the process's first camera in the world (the state's origin is relative
+  /// to it); unused in the world frame.
+  core::Pose T_world_start_;
   frontend::Descriptors map_descriptors_;  ///< row i describes state_.features[i]
   /// The current process's anchor (reset: x̂_{k−1|k−1}) and the world covariance of the last
   /// reported pose: StepResult::pose_covariance carries the drift before the last reset.

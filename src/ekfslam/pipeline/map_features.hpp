@@ -8,7 +8,10 @@
 
 namespace ekfslam::pipeline {
 
-/// Every feature of `state` with its world point and 3×3 covariance block, in state order.
-[[nodiscard]] std::vector<MapFeature> map_features(const filter::EkfState& state);
+/// Every feature of `state` with its world point and 3×3 covariance block, in state order;
+/// `T_world_frame` is the state's frame in the world (the identity for a world-frame state),
+/// the points and covariances are carried by it.
+[[nodiscard]] std::vector<MapFeature> map_features(const filter::EkfState& state,
+                                                   const core::Pose& T_world_frame = {});
 
 }  // namespace ekfslam::pipeline
