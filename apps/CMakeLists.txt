@@ -8,7 +8,8 @@ add_executable(ekfslam
   ekfslam/benchmark_command.cpp
   ekfslam/report_command.cpp
   ekfslam/plot_command.cpp
-  ekfslam/consistency_command.cpp)
+  ekfslam/consistency_command.cpp
+  ekfslam/progress_line.cpp)
 target_link_libraries(ekfslam PRIVATE ekfslam::benchmark ekfslam::config ekfslam::methods ekfslam::pipeline ekfslam::eval
   ekfslam::report ekfslam::sim ekfslam::viz ekfslam::io CLI11::CLI11)
 ekfslam_set_warnings(ekfslam)

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "ekfslam/config/config.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/report/html_report.hpp"
+#include "progress_line.hpp"
 
 namespace ekfslam::app {
 namespace {
@@ -33,6 +35,7 @@ struct BenchmarkOptions {
   std::size_t frames = 0;
   std::string config_file;
   std::string out;
+  bool quiet = false;
 };
 
 void print_job(const benchmark::Sequence& sequence, const benchmark::JobResult& r,
@@ -100,7 +103,24 @@ int run_benchmark(const BenchmarkOptions& opt) {
   if (!opt.config_file.empty()) {
     options.config = config::load_config(opt.config_file);
   }
-  const benchmark::SuiteReport report = benchmark::run_suite(opt.suite, options, print_job);
+  // Runs done of total, under the lines of the finished runs (run_jobs calls back from its
+  // workers one at a time; the line locks on its own too).
+  std::optional<ProgressLine> progress;
+  options.on_jobs_planned = [&](std::size_t jobs) {
+    progress.emplace(progress_wanted(opt.quiet), "benchmark", "run", jobs);
+    progress->update(0);
+  };
+  const benchmark::SuiteReport report = benchmark::run_suite(
+      opt.suite, options,
+      [&](const benchmark::Sequence& sequence, const benchmark::JobResult& result,
+          std::size_t finished, std::size_t total) {
+        if (!progress) {
+          progress.emplace(progress_wanted(opt.quiet), "benchmark", "run", total);
+        }
+        progress->print_above([&] { print_job(sequence, result, finished, total); });
+        progress->update(finished);
+      });
+  progress.reset();  // erases the line
   for (const std::string& note : report.notes) {
     std::printf("note: %s\n", note.c_str());
   }
@@ -168,6 +188,7 @@ Subcommand add_benchmark_command(CLI::App& app) {
          "Output folder: the tables, runs/ with every run, report/ with an HTML report per "
          "sequence")
       ->required();
+  cmd->add_flag("-q,--quiet", opt->quiet, kQuietHelp);
   return {cmd, [opt] { return run_benchmark(*opt); }};
 }
 

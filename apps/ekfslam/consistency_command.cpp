@@ -13,6 +13,7 @@
 #include "ekfslam/benchmark/consistency_study.hpp"
 #include "ekfslam/config/config.hpp"
 #include "ekfslam/io/output_folder.hpp"
+#include "progress_line.hpp"
 
 namespace ekfslam::app {
 namespace {
@@ -25,6 +26,7 @@ struct ConsistencyOptions {
   std::size_t jobs = 2;
   double noise_scale = 1.0;
   std::string config_file;
+  bool quiet = false;
 };
 
 int run_consistency(const ConsistencyOptions& opt) {
@@ -38,13 +40,11 @@ int run_consistency(const ConsistencyOptions& opt) {
   if (!opt.config_file.empty()) {
     options.method = config::load_config(opt.config_file).method;
   }
-  const benchmark::ConsistencyStudy study =
-      benchmark::run_consistency_study(options, [](std::size_t finished, std::size_t total) {
-        std::fprintf(stderr, "\rrun %zu/%zu", finished, total);
-        if (finished == total) {
-          std::fprintf(stderr, "\n");
-        }
-      });
+  ProgressLine progress(progress_wanted(opt.quiet), "consistency", "run", opt.runs);
+  progress.update(0);
+  const benchmark::ConsistencyStudy study = benchmark::run_consistency_study(
+      options, [&](std::size_t finished, std::size_t) { progress.update(finished); });
+  progress.clear();
   const auto files = benchmark::write_consistency_study(study, opt.out);
   std::printf("%s", benchmark::consistency_table(study).c_str());
   std::printf("\nwall time %.1f s (%zu runs on %zu workers)\n", study.wall_s, opt.runs, opt.jobs);
@@ -84,6 +84,7 @@ Subcommand add_consistency_command(CLI::App& app) {
                   "YAML configuration of the estimators (see config --dump); the "
                   "consistency bounds are set per variant")
       ->check(CLI::ExistingFile);
+  cmd->add_flag("-q,--quiet", opt->quiet, kQuietHelp);
   return {cmd, [opt] { return run_consistency(*opt); }};
 }
 

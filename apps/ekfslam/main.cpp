@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
       "consistency test and reset."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ekfslam 0.1.0");
+  app.footer(
+      "run, simulate, benchmark and consistency draw a live progress line on stderr (frames or "
+      "runs done of total, rate, time left) when stderr is a terminal; never into a pipe or a "
+      "file, and not with --quiet. stdout is the same either way.");
 
   const std::vector<ekfslam::app::Subcommand> commands = {
       ekfslam::app::add_info_command(app),        ekfslam::app::add_run_command(app),

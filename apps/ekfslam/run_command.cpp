@@ -3,8 +3,6 @@
 // video or PNGs
 // (--video, --frames-png) and the terrain map (--map).
 
-#include <unistd.h>
-
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -27,6 +25,7 @@
 #include "ekfslam/viz/map_image.hpp"
 #include "ekfslam/viz/overlay_recorder.hpp"
 #include "ekfslam/viz/ply_writer.hpp"
+#include "progress_line.hpp"
 
 namespace ekfslam::app {
 namespace {
@@ -42,6 +41,7 @@ struct RunOptions {
   viz::RecorderOutputs overlay;  // --video, --frames-png, --video-fps
   std::string map;               // --map FILE.ply
   viz::VoxelMapConfig map_config;
+  bool quiet = false;
 };
 
 // Adds every processed frame to the terrain map at the pose the run gave it.
@@ -64,15 +64,12 @@ class MapBuilder : public pipeline::RunObserver {
   std::size_t frames_ = 0;
 };
 
-// Tells every observer (the run's files first) and, when stderr is a terminal, draws a
-// progress bar.
+// Tells every observer (the run's files first), then the progress line.
 class RunProgress : public pipeline::RunObserver {
  public:
-  RunProgress(std::vector<pipeline::RunObserver*> observers, std::size_t first, std::size_t total)
-      : observers_(std::move(observers)),
-        first_(first),
-        total_(total),
-        draw_(::isatty(STDERR_FILENO) == 1) {}
+  RunProgress(std::vector<pipeline::RunObserver*> observers, std::size_t first,
+              ProgressLine& progress)
+      : observers_(std::move(observers)), first_(first), progress_(progress) {}
 
   void on_frame(std::size_t index, const io::Frame& frame,
                 const pipeline::StepResult& step) override {
@@ -84,37 +81,19 @@ class RunProgress : public pipeline::RunObserver {
     for (pipeline::RunObserver* observer : observers_) {
       observer->on_step(index, step);
     }
-    draw(index);
+    progress_.update(index - first_ + 1);
   }
   void on_frame_error(std::size_t index, double timestamp, const std::string& message) override {
     for (pipeline::RunObserver* observer : observers_) {
       observer->on_frame_error(index, timestamp, message);
     }
-    draw(index);
-  }
-  void done() const {
-    if (draw_) {
-      std::fputs("\n", stderr);
-    }
+    progress_.update(index - first_ + 1);
   }
 
  private:
-  void draw(std::size_t index) const {
-    if (!draw_) {
-      return;
-    }
-    constexpr int kWidth = 40;
-    const std::size_t done = index - first_ + 1;
-    const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total_, 1));
-    std::fprintf(stderr, "\r[%-*s] %zu/%zu", kWidth, std::string(filled, '#').c_str(), done,
-                 total_);
-    std::fflush(stderr);
-  }
-
   std::vector<pipeline::RunObserver*> observers_;
   std::size_t first_;
-  std::size_t total_;
-  bool draw_;
+  ProgressLine& progress_;
 };
 
 // FILE.ply and, next to it, FILE.png: the map from above with the run's trajectory (and the
@@ -170,10 +149,13 @@ int run_run(const RunOptions& opt) {
     map_builder.emplace(*map);
     observers.push_back(&*map_builder);
   }
-  RunProgress progress(observers, range.begin, range.end - range.begin);
+  ProgressLine progress_line(progress_wanted(opt.quiet), opt.method, "frame",
+                             range.end - range.begin);
+  progress_line.update(0);
+  RunProgress progress(observers, range.begin, progress_line);
   const pipeline::RunSummary summary =
       pipeline::run_sequence(*dataset, *estimator, range, progress);
-  progress.done();
+  progress_line.clear();
 
   nlohmann::json extra = pipeline::dataset_provenance(*dataset);
   extra["seed"] = opt.seed;
@@ -267,6 +249,7 @@ Subcommand add_run_command(CLI::App& app) {
   cmd->add_option("--voxel-size", opt->map_config.voxel_size_m, "Voxel size of --map [m]")
       ->check(CLI::Range(0.001, 10.0))
       ->capture_default_str();
+  cmd->add_flag("-q,--quiet", opt->quiet, kQuietHelp);
   return {cmd, [opt] { return run_run(*opt); }};
 }
 

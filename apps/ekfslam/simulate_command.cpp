@@ -4,11 +4,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/sim/simulation.hpp"
+#include "progress_line.hpp"
 
 namespace ekfslam::app {
 namespace {
@@ -21,6 +23,7 @@ struct SimulateOptions {
   std::size_t frames = 0;
   double speed = 0.0;
   double fps = 0.0;
+  bool quiet = false;
 };
 
 int list_scenarios() {
@@ -51,7 +54,15 @@ int run_simulate(const SimulateOptions& opt) {
   if (opt.fps > 0.0) {
     options.fps = opt.fps;
   }
-  const sim::SimulationStats stats = sim::simulate(scenario, opt.out, options);
+  std::optional<ProgressLine> progress;  // its total is known once the loop is built
+  const sim::SimulationStats stats =
+      sim::simulate(scenario, opt.out, options, [&](std::size_t written, std::size_t total) {
+        if (!progress) {
+          progress.emplace(progress_wanted(opt.quiet), scenario.name, "frame", total);
+        }
+        progress->update(written);
+      });
+  progress.reset();  // erases the line
   std::printf("scenario:   %s (%s)\n", scenario.name.c_str(), scenario.description.c_str());
   std::printf("wrote:      %s (%zu frames, loop %.2f m at %.2f m/s, %.1f frames/s, seed %llu)\n",
               opt.out.c_str(), stats.frames, stats.path_length_m, options.speed_mps, options.fps,
@@ -83,6 +94,7 @@ Subcommand add_simulate_command(CLI::App& app) {
       ->check(CLI::Range(0.01, 5.0));
   cmd->add_option("--fps", opt->fps, "Frames per second (default 10)")
       ->check(CLI::Range(1.0, 100.0));
+  cmd->add_flag("-q,--quiet", opt->quiet, kQuietHelp);
   return {cmd, [opt] { return run_simulate(*opt); }};
 }
 

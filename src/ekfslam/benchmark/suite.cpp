@@ -22,6 +22,9 @@ void run_and_summarize(SuiteReport& report, const JobCallback& on_finished) {
   runner.eval.max_dt_s = o.config.method.pipeline.max_time_difference_s;
   runner.parallel_jobs = o.parallel_jobs;
   runner.runs_dir = o.out_dir / "runs";
+  if (o.on_jobs_planned) {
+    o.on_jobs_planned(report.jobs.size());
+  }
   const core::TimePoint start = core::now();
   report.results = run_jobs(report.sequences, report.jobs, runner, on_finished);
   report.wall_s = core::ms_since(start) / 1000.0;

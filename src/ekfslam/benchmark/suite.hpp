@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,9 @@ struct SuiteOptions {
   config::Config config;
   SequenceSearch search;          ///< search.dataset is taken from config.dataset
   SimulatedSequences simulation;  ///< paper-table1, stress: rendered into out_dir/data/
+  /// Told the number of jobs once they are planned, before the first starts (a progress
+  /// line's total); optional.
+  std::function<void(std::size_t jobs)> on_jobs_planned;
 };
 
 struct SuiteReport {

@@ -14,7 +14,7 @@ core::RandomSource frame_noise_source(std::uint64_t seed, std::size_t index) {
 }
 
 SimulationStats simulate(const Scenario& scenario, const std::filesystem::path& out_dir,
-                         const SimulationOptions& options) {
+                         const SimulationOptions& options, const SimulationProgress& progress) {
   const LoopRenderer renderer(scenario, options);
   SimulationStats stats;
   stats.build_ms = renderer.build_ms();
@@ -33,6 +33,9 @@ SimulationStats simulate(const Scenario& scenario, const std::filesystem::path& 
     const auto write_start = core::now();
     writer.add(frame);
     write_ms += core::ms_since(write_start);
+    if (progress) {
+      progress(k + 1, truth.size());
+    }
   }
   writer.write_ground_truth(truth);
   stats.frames = truth.size();

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include "ekfslam/sim/loop_trajectory.hpp"
@@ -30,10 +31,14 @@ struct SimulationStats {
   double write_ms_per_frame = 0.0;   ///< PNG encoding and writing, mean
 };
 
+/// Told after each frame written: frames written, frames in all (it may throw: the
+/// simulation stops there).
+using SimulationProgress = std::function<void(std::size_t written, std::size_t total)>;
+
 /// Writes `scenario` rendered with `options` into `out_dir` (which must not exist or be
 /// empty). Throws InputError when it cannot be written, ConfigError for bad options.
 SimulationStats simulate(const Scenario& scenario, const std::filesystem::path& out_dir,
-                         const SimulationOptions& options);
+                         const SimulationOptions& options, const SimulationProgress& progress = {});
 
 /// The random source of frame `index` of a rendering with `seed`: frames are independent
 /// of each other and of the order they are rendered in.
