@@ -8,5 +8,6 @@ namespace ekfslam::python {
 void add_slam(pybind11::module_& m);     // Camera, Slam, Result, MapFeature
 void add_dataset(pybind11::module_& m);  // read_dataset, Dataset, Frame
 void add_eval(pybind11::module_& m);     // evaluate
+void add_run(pybind11::module_& m);      // run_dataset
 
 }  // namespace ekfslam::python
