@@ -122,10 +122,33 @@ TEST(Progress, DurationsReadAsClockTimes) {
 }
 
 TEST(Progress, FastItemsPerSecondSlowOnesSecondsEach) {
-  EXPECT_EQ(format_rate(45.24, "frame"), "45.2 frames/s");
-  EXPECT_EQ(format_rate(1.0, "run"), "1.0 runs/s");
-  EXPECT_EQ(format_rate(0.08, "run"), "12.5 s/run");
-  EXPECT_EQ(format_rate(0.0, "run"), "");
+  EXPECT_EQ(format_rate(45.24, "frame", false), "45.2 frames/s");
+  EXPECT_EQ(format_rate(1.0, "run", false), "1.0 runs/s");
+  EXPECT_EQ(format_rate(0.08, "run", true), "12.5 s/run");
+  EXPECT_EQ(format_rate(0.0, "run", true), "");
+}
+
+TEST(Progress, SlowItemsShowTheirTimeAndTheStyleDoesNotFlipAtOneASecond) {
+  FakeClock t;
+  ProgressMeter meter(100, 0.1, t.clock());
+  meter.update(0);
+  t.now_s += 1.25;
+  meter.update(1);  // 0.8 a second
+  EXPECT_TRUE(meter.state().time_per_item);
+  t.now_s += 0.75;
+  meter.update(2);  // 1.0 a second: still seconds per run
+  EXPECT_TRUE(meter.state().time_per_item);
+  t.now_s += 0.5;
+  meter.update(5);  // 2.0 a second
+  EXPECT_FALSE(meter.state().time_per_item);
+  t.now_s += 2.5;
+  meter.update(6);  // 1.2 a second: still runs per second
+  EXPECT_FALSE(meter.state().time_per_item);
+  const std::string line = format_progress(meter.state(), "", "run", 80);
+  EXPECT_NE(line.find("1.2 runs/s"), std::string::npos) << line;
+  t.now_s += 10.0;
+  meter.update(7);  // 0.47 a second
+  EXPECT_TRUE(meter.state().time_per_item);
 }
 
 ProgressState example_state() {
@@ -192,6 +215,7 @@ TEST(Progress, AFinishedLineIsAFullBar) {
   s.total = 8;
   s.rate_per_s = 0.05;
   s.remaining_s = 0.0;
+  s.time_per_item = true;
   EXPECT_EQ(format_progress(s, "benchmark", "run", 100),
             "benchmark [##############################] 100%  8/8 runs  20.0 s/run  0:00 left");
 }

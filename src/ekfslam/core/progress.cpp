@@ -29,7 +29,13 @@ bool ProgressMeter::update(std::size_t done) {
   }
   const std::size_t counted = state_.done - *first_done_;
   if (counted > 0 && now_s > first_s_) {
-    state_.rate_per_s = static_cast<double>(counted) / (now_s - first_s_);
+    const double rate = static_cast<double>(counted) / (now_s - first_s_);
+    if (!state_.rate_per_s) {
+      state_.time_per_item = rate < 1.0;
+    } else if (state_.time_per_item ? rate >= 2.0 : rate < 0.5) {
+      state_.time_per_item = !state_.time_per_item;
+    }
+    state_.rate_per_s = rate;
   }
   if (state_.done == state_.total) {
     state_.remaining_s = 0.0;
@@ -61,16 +67,16 @@ std::string format_duration(double seconds) {
   return text;
 }
 
-std::string format_rate(double per_s, std::string_view unit) {
-  char text[64];
-  if (per_s >= 1.0) {
-    std::snprintf(text, sizeof text, "%.1f %.*ss/s", per_s, static_cast<int>(unit.size()),
-                  unit.data());
-  } else if (per_s > 0.0) {
-    std::snprintf(text, sizeof text, "%.1f s/%.*s", 1.0 / per_s, static_cast<int>(unit.size()),
-                  unit.data());
-  } else {
+std::string format_rate(double per_s, std::string_view unit, bool time_per_item) {
+  if (!(per_s > 0.0)) {
     return "";
+  }
+  char text[64];
+  const int n = static_cast<int>(unit.size());
+  if (time_per_item) {
+    std::snprintf(text, sizeof text, "%.1f s/%.*s", 1.0 / per_s, n, unit.data());
+  } else {
+    std::snprintf(text, sizeof text, "%.1f %.*ss/s", per_s, n, unit.data());
   }
   return text;
 }
@@ -89,13 +95,13 @@ std::string format_progress(const ProgressState& state, std::string_view label,
                 state.total, static_cast<int>(unit.size()), unit.data());
   std::string tail = count;
   if (state.rate_per_s) {
-    tail += "  " + format_rate(*state.rate_per_s, unit);
+    tail += "  " + format_rate(*state.rate_per_s, unit, state.time_per_item);
   }
   tail += "  " + format_duration(state.remaining_s.value_or(-1.0)) + " left";
   // The bar's width is set by the widest tail of this total (a rate of 9999.9 a second or
   // 999.9 s each, 1:00:00 left), so that it does not jump as the figures change.
-  const std::size_t widest_rate =
-      std::max(format_rate(9999.9, unit).size(), format_rate(1.0 / 999.9, unit).size());
+  const std::size_t widest_rate = std::max(format_rate(9999.9, unit, false).size(),
+                                           format_rate(1.0 / 999.9, unit, true).size());
   const std::size_t widest_tail =
       std::max(tail.size(), std::strlen(count) + 2 + widest_rate + 2 + 12);  // "1:00:00 left"
 

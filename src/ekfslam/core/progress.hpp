@@ -29,6 +29,9 @@ struct ProgressState {
   /// more is done than at the first update.
   std::optional<double> rate_per_s;
   std::optional<double> remaining_s;  ///< (total − done) / rate; 0 when all is done
+  /// Show the rate as seconds per item: chosen below 1 a second at the first rate, then
+  /// kept until the rate leaves [0.5, 2] a second, so that it does not flip at 1.
+  bool time_per_item = false;
 };
 
 class ProgressMeter {
@@ -61,9 +64,9 @@ class ProgressMeter {
 /// time).
 std::string format_duration(double seconds);
 
-/// The rate of `unit`s ("frame", "run"): "45.2 frames/s" at one a second or more, else the
-/// time per item, "12.5 s/run".
-std::string format_rate(double per_s, std::string_view unit);
+/// The rate of `unit`s ("frame", "run"): "45.2 frames/s", or with `time_per_item` the time
+/// each takes, "12.5 s/run"; "" for a rate that is not positive.
+std::string format_rate(double per_s, std::string_view unit, bool time_per_item);
 
 /// The progress line, at most width − 1 columns (a terminal wraps a line that fills the
 /// last one):
