@@ -117,8 +117,7 @@ int run_benchmark(const BenchmarkOptions& opt) {
         if (!progress) {
           progress.emplace(progress_wanted(opt.quiet), "benchmark", "run", total);
         }
-        progress->print_above([&] { print_job(sequence, result, finished, total); });
-        progress->update(finished);
+        progress->print_above(finished, [&] { print_job(sequence, result, finished, total); });
       });
   progress.reset();  // erases the line
   for (const std::string& note : report.notes) {

@@ -36,14 +36,18 @@ class ProgressLine {
   /// Erases the line (at the end of the work; again is harmless).
   void clear();
   /// Runs `print` (which writes whole lines to stdout or stderr) with the line out of the
-  /// way, then draws it again.
+  /// way, then draws it again with `done` of total finished.
   template <typename Print>
-  void print_above(Print&& print) {
+  void print_above(std::size_t done, Print&& print) {
     const std::lock_guard<std::mutex> lock(mutex_);
     erase_locked();
     print();
     std::fflush(stdout);
-    draw_locked();
+    if (enabled_) {
+      started_ = true;
+      meter_.update(done);
+      draw_locked();
+    }
   }
 
  private:

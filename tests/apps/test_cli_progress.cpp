@@ -182,6 +182,30 @@ TEST(CliProgress, BenchmarkCountsRunsUnderItsStdoutLines) {
             read_file(dir.path() / "file" / "runs" / "wall" / "vro-seed2" / "trajectory.txt"));
 }
 
+TEST(CliProgress, AnErrorAfterTheLineIsDrawnStartsOnAClearedLine) {
+  test::ScratchDir dir("cli_progress_error");
+  test::write_wall_dataset(dir.path() / "data" / "wall", 3);
+  const auto out = dir.path() / "out";
+  std::filesystem::create_directories(out / "table.md");  // the tables cannot be written
+  const std::optional<CliRun> r =
+      run_ekfslam("benchmark --suite real --data " + (dir.path() / "data").string() +
+                      " --methods vro --runs 2 --jobs 1 --out " + out.string(),
+                  Stderr::terminal, dir.path());
+  if (!r) {
+    GTEST_SKIP() << "no pseudo-terminal here (openpty failed)";
+  }
+  EXPECT_EQ(r->exit_code, 1) << r->out << r->err;
+  const std::size_t error = r->err.find("ekfslam: error: cannot write");
+  ASSERT_NE(error, std::string::npos) << r->err;
+  EXPECT_TRUE(contains(r->err.substr(0, error), "2/2 runs")) << r->err;
+  // Just before the message: the line blanked, the cursor back at its start.
+  ASSERT_GT(error, 0u);
+  EXPECT_EQ(r->err[error - 1], '\r') << r->err;
+  const std::size_t blank = r->err.rfind('\r', error - 2);
+  ASSERT_NE(blank, std::string::npos);
+  EXPECT_EQ(r->err.find_first_not_of(' ', blank + 1), error - 1) << r->err;
+}
+
 TEST(CliProgress, ConsistencyDrawsItsLineOnATerminalOnly) {
   test::ScratchDir dir("cli_progress_consistency");
   const std::string args = "consistency --runs 2 --steps 4 --jobs 2 --out ";
