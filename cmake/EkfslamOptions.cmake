@@ -5,6 +5,7 @@
 option(EKFSLAM_BUILD_TESTS "Build the unit tests" ON)
 option(EKFSLAM_BUILD_BASELINES "Build the OpenCV-contrib rgbd odometry baselines (cv-*)" ON)
 option(EKFSLAM_BUILD_SIM "Build the ToF simulator (Embree)" ON)
+option(EKFSLAM_BUILD_LOOP "Build loop closure: submaps, the pose graph (Ceres)" ON)
 cmake_dependent_option(EKFSLAM_BUILD_APPS
   "Build the ekfslam command line (CLI11) and its modules: report, viz (OpenCV videoio), benchmark"
   ON "EKFSLAM_BUILD_SIM" OFF)

@@ -13,6 +13,7 @@ packages=(
   libeigen3-dev
   libopencv-dev libopencv-contrib-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev libembree-dev
+  libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy
 )

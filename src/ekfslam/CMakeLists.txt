@@ -1,6 +1,6 @@
 # One static library per module; dependencies point one way:
 # core -> camera -> io -> (frontend, filter, eval) -> pipeline -> config -> api   (the core)
-# then the components: baseline (-> methods), sim, and report, viz, methods, benchmark
+# then the components: baseline (-> methods), sim, loop (Ceres), and report, viz, methods, benchmark
 # (the modules of the command line), each above the core.
 add_subdirectory(core)
 add_subdirectory(camera)
@@ -14,6 +14,9 @@ add_subdirectory(config)
 add_subdirectory(api)
 if(EKFSLAM_BUILD_SIM)
   add_subdirectory(sim)
+endif()
+if(EKFSLAM_BUILD_LOOP)
+  add_subdirectory(loop)
 endif()
 if(EKFSLAM_BUILD_APPS)
   add_subdirectory(report)
