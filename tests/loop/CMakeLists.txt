@@ -1,3 +1,9 @@
 ekfslam_add_test(test_loop
   SOURCES test_relative_pose_error.cpp test_pose_graph.cpp test_g2o_file.cpp
+          test_loop_closure.cpp
   DEPS ekfslam::loop ekfslam::core Ceres::ceres)
+if(EKFSLAM_BUILD_SIM)
+  ekfslam_add_test(test_loop_estimator
+    SOURCES test_loop_closing_estimator.cpp
+    DEPS ekfslam::loop ekfslam::sim)
+endif()

@@ -159,6 +159,10 @@ void EkfSlamEstimator::start_process(const core::Pose& T_world_cam, const Mat7& 
                                      const frontend::FrameFeatures& features,
                                      const std::vector<std::size_t>& candidates,
                                      const camera::PinholeCamera& camera, FilterDiagnostics& diag) {
+  if (started_ && process_observer_) {
+    process_observer_(current_process());  // loop closure's hook: the process that ends here
+  }
+  T_world_anchor_ = T_world_cam;
   state_ = filter::make_initial_state(T_world_cam, P_pose, state_.next_feature_id);
   odometry_.restart(T_world_cam, P_pose);
   map_descriptors_ =

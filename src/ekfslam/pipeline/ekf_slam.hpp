@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ekfslam/core/random.hpp"
@@ -17,6 +18,7 @@
 #include "ekfslam/filter/map_management.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
+#include "ekfslam/pipeline/filter_process.hpp"
 #include "ekfslam/pipeline/map_features.hpp"
 #include "ekfslam/pipeline/odometry_check.hpp"
 #include "ekfslam/pipeline/world_pose_covariance.hpp"
@@ -72,6 +74,14 @@ class EkfSlamEstimator : public Estimator {
   /// this with the frame's extracted features. The whole filter path runs as for a frame.
   StepResult process_features(double timestamp, frontend::FrameFeatures features,
                               const camera::PinholeCamera& camera);
+
+  /// Loop closure's hook (filter_process.hpp, docs/loop_closure.md): `observer` receives
+  /// each filter process as it ends, just before the next one starts.
+  void set_process_observer(FilterProcessObserver observer) {
+    process_observer_ = std::move(observer);
+  }
+  /// The filter process running now (filter_process.cpp).
+  FilterProcess current_process() const;
 
  private:
   /// Where a new process starts (a reset): a pose and its world covariance.
@@ -150,6 +160,10 @@ class EkfSlamEstimator : public Estimator {
   Mat7 world_pose_covariance_ = Mat7::Zero();
   OdometryChain odometry_;      ///< VRO since the current process started
   double odometry_gate_ = 0.0;  ///< χ²₆(odometry_check_probability)
+
+  // Loop closure's hook (filter_process.hpp).
+  FilterProcessObserver process_observer_;  ///< or none
+  core::Pose T_world_anchor_;               ///< where the current process started
 };
 
 }  // namespace ekfslam::pipeline

@@ -1,0 +1,214 @@
+// Loop closure over submaps (loop/loop_closure.hpp) on synthetic filter processes with known
+// truth: the covariance algebra against numerical Jacobians, a closed loop found and its
+// drift removed, and two identical rooms that must not be taken for one.
+
+#include "ekfslam/loop/loop_closure.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "ekfslam/core/chi_square.hpp"
+#include "ekfslam/core/pose_error.hpp"
+#include "ekfslam/loop/loop_closing_estimator.hpp"
+#include "loop/submap_scenes.hpp"
+#include "support/numerical_jacobian.hpp"
+#include "support/random_pose.hpp"
+
+namespace ekfslam::loop {
+namespace {
+
+/// T ⊕ δ in the minimal coordinates: (t + δt, q ⊗ exp(δθ)).
+core::Pose perturb(const core::Pose& T, const Eigen::VectorXd& d) {
+  return {T.t + d.head<3>(),
+          core::quat_multiply(T.q, core::quat_from_rotation_vector(d.tail<3>()))};
+}
+
+TEST(LoopClosure, CompoundCovarianceIsTheCompositionsJacobian) {
+  core::RandomSource rng(41);
+  for (int trial = 0; trial < 5; ++trial) {
+    const core::Pose T_ab = test::random_pose(rng, 2.0, 1.0);
+    const core::Pose T_bc = test::random_pose(rng, 2.0, 1.0);
+    const core::Pose T_ac = core::compose(T_ab, T_bc);
+    const auto f = [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+      const core::Pose T = core::compose(perturb(T_ab, d.head<6>()), perturb(T_bc, d.tail<6>()));
+      return core::minimal_pose_error(T_ac, T);
+    };
+    const Eigen::MatrixXd J = test::numerical_jacobian(f, Eigen::VectorXd::Zero(12));
+    Mat6 A, B;
+    for (int r = 0; r < 6; ++r) {
+      for (int c = 0; c < 6; ++c) {
+        A(r, c) = rng.normal(0.0, 0.1);
+        B(r, c) = rng.normal(0.0, 0.1);
+      }
+    }
+    const Mat6 C_ab = A * A.transpose();
+    const Mat6 C_bc = B * B.transpose();
+    const Mat6 expected = J.leftCols<6>() * C_ab * J.leftCols<6>().transpose() +
+                          J.rightCols<6>() * C_bc * J.rightCols<6>().transpose();
+    EXPECT_LT((compound_covariance(T_ab, C_ab, T_bc, C_bc) - expected).norm(),
+              1e-6 * expected.norm())
+        << "trial " << trial;
+  }
+}
+
+TEST(LoopClosure, RelativePoseCovarianceIsTheRelativePosesJacobian) {
+  core::RandomSource rng(43);
+  for (int trial = 0; trial < 5; ++trial) {
+    const core::Pose T_wa = test::random_pose(rng, 2.0, 1.0);
+    const core::Pose T_wc = test::random_pose(rng, 2.0, 1.0);
+    const core::Pose T_ac = core::compose(core::inverse(T_wa), T_wc);
+    const auto f = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+      const core::Pose T{x.head<3>(), Quat(x.tail<4>())};
+      return core::minimal_pose_error(T_ac, core::compose(core::inverse(T_wa), T));
+    };
+    Eigen::VectorXd x(7);
+    x << T_wc.t, T_wc.q;
+    const Eigen::MatrixXd J = test::numerical_jacobian(f, x);
+    const Mat7 P = test::random_pose_covariance(rng);
+    const Mat6 expected = J * P * J.transpose();
+    EXPECT_LT((relative_pose_covariance(T_wa, T_wc, P) - expected).norm(), 1e-6 * expected.norm())
+        << "trial " << trial;
+  }
+}
+
+TEST(LoopClosure, CorrectedPoseCovarianceIsTheCorrectionsJacobian) {
+  core::RandomSource rng(47);
+  const core::Pose T_c = test::random_pose(rng, 2.0, 1.0);
+  const core::Pose T = test::random_pose(rng, 2.0, 1.0);
+  const auto f = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+    const core::Pose out = core::compose(T_c, core::Pose{x.head<3>(), Quat(x.tail<4>())});
+    Eigen::VectorXd y(7);
+    y << out.t, core::quat_multiply(T_c.q, Quat(x.tail<4>()));  // unnormalized, as J is
+    return y;
+  };
+  Eigen::VectorXd x(7);
+  x << T.t, T.q;
+  const Eigen::MatrixXd J = test::numerical_jacobian(f, x);
+  const Mat7 P = test::random_pose_covariance(rng);
+  EXPECT_LT((corrected_pose_covariance(T_c, P) - J * P * J.transpose()).norm(), 1e-6);
+}
+
+std::vector<core::Pose> circle_anchors(std::size_t n, double radius) {
+  std::vector<core::Pose> anchors;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    anchors.push_back({Vec3(radius * std::sin(a), 0.0, -radius * std::cos(a)),
+                       core::quat_from_rotation_vector(Vec3(0.0, -a, 0.0))});
+  }
+  anchors.push_back(anchors.front());  // the robot returns to where it started
+  return anchors;
+}
+
+struct LoopRun {
+  LoopClosure loop;
+  std::vector<LoopCandidate> candidates;
+};
+
+LoopRun run_processes(const test::ProcessSequence& s, const LoopClosureConfig& config = {}) {
+  LoopRun run{LoopClosure(config, 1), {}};
+  run.loop.start(s.online_anchors.front());
+  for (std::size_t i = 0; i < s.ended.size(); ++i) {
+    const auto found = run.loop.close_submap(s.ended[i], {}, s.online_anchors[i + 1]);
+    run.candidates.insert(run.candidates.end(), found.begin(), found.end());
+  }
+  return run;
+}
+
+double anchor_rmse(const std::vector<core::Pose>& estimate, const std::vector<core::Pose>& truth) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    sum += (estimate[i].t - truth[i].t).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(truth.size()));
+}
+
+TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    core::RandomSource rng(seed);
+    const test::Landmarks landmarks =
+        test::random_landmarks(600, Vec3(-7, -1, -7), Vec3(7, 1, 7), rng);
+    const test::ProcessSequence s =
+        test::process_sequence(circle_anchors(16, 5.0), landmarks, 0.05, 0.02, 3.0, rng);
+    LoopRun run = run_processes(s);
+    ASSERT_EQ(run.loop.graph().node_count(), s.true_anchors.size());
+    EXPECT_GT(run.loop.accepted_loops(), 0u) << "seed " << seed;
+    bool closes_the_circle = false;
+    for (const LoopCandidate& c : run.candidates) {
+      if (!c.accepted) {
+        continue;
+      }
+      // No accepted loop that the truth contradicts.
+      const core::Pose truth =
+          core::compose(core::inverse(s.true_anchors[c.earlier]), s.true_anchors[c.later]);
+      EXPECT_LT((c.T_earlier_later.t - truth.t).norm(), 0.05) << c.earlier << "-" << c.later;
+      closes_the_circle = closes_the_circle || (c.later >= 14 && c.earlier <= 1);
+      EXPECT_LT(c.nis, core::chi_square_quantile(0.999, 6.0));
+      EXPECT_GE(c.inliers, 10u);
+    }
+    EXPECT_TRUE(closes_the_circle) << "seed " << seed;
+    std::vector<core::Pose> optimized;
+    for (std::size_t i = 0; i < run.loop.graph().node_count(); ++i) {
+      optimized.push_back(run.loop.graph().pose(i));
+    }
+    const double online = anchor_rmse(s.online_anchors, s.true_anchors);
+    const double after = anchor_rmse(optimized, s.true_anchors);
+    // One loop: the submap that closed it lands on its true place (the gap closes), and the
+    // error along the loop becomes that of a bridge — lower, not a third (the targets of
+    // docs/loop_closure.md need more loops than one).
+    EXPECT_LT(after, online) << "seed " << seed << ": " << online << " -> " << after;
+    EXPECT_LT((optimized[15].t - s.true_anchors[15].t).norm(), 0.05) << "seed " << seed;
+    EXPECT_GT((s.online_anchors[15].t - s.true_anchors[15].t).norm(), 0.15) << "seed " << seed;
+    // The running process is corrected through its anchor.
+    const core::Pose corrected = core::compose(run.loop.correction(), s.online_anchors.back());
+    EXPECT_LT((corrected.t - optimized.back().t).norm(), 1e-9);
+  }
+}
+
+TEST(LoopClosure, TwoIdenticalRoomsAreNotTakenForOne) {
+  // Room B is room A moved 10 m along x, landmark for landmark, descriptor for descriptor;
+  // the robot walks through A, then B. The submaps in B look exactly like those in A.
+  // With the reachability gate off (view radius 100 m) the pairs across the rooms are
+  // matched and verified by RANSAC, and the NIS against the graph's prediction rejects them.
+  for (const double view_radius_m : {1.5, 100.0}) {
+    for (const double sigma_t : {0.05, 0.3}) {
+      for (const std::uint64_t seed : {1u, 2u}) {
+        core::RandomSource rng(seed);
+        test::Landmarks room = test::random_landmarks(150, Vec3(-2, -1, 0), Vec3(2, 1, 4), rng);
+        const std::size_t n = room.p_world.size();
+        for (std::size_t k = 0; k < n; ++k) {
+          room.p_world.push_back(room.p_world[k] + Vec3(10.0, 0.0, 0.0));
+          room.descriptors.push_back(room.descriptors[k]);
+        }
+        std::vector<core::Pose> anchors;
+        for (int i = 0; i <= 14; ++i) {
+          anchors.push_back({Vec3(-1.0 + static_cast<double>(i), 0.0, 0.0), core::quat_identity()});
+        }
+        const test::ProcessSequence s =
+            test::process_sequence(anchors, room, sigma_t, 0.01, 3.0, rng);
+        LoopClosureConfig config;
+        config.view_radius_m = view_radius_m;
+        const LoopRun run = run_processes(s, config);
+        std::size_t rejected_across = 0;
+        for (const LoopCandidate& c : run.candidates) {
+          const double true_offset =
+              (s.true_anchors[c.later].t - s.true_anchors[c.earlier].t).norm();
+          if (c.accepted) {
+            const core::Pose truth =
+                core::compose(core::inverse(s.true_anchors[c.earlier]), s.true_anchors[c.later]);
+            EXPECT_LT((c.T_earlier_later.t - truth.t).norm(), 0.1)
+                << "false loop " << c.earlier << "-" << c.later << " (true offset " << true_offset
+                << " m), sigma_t " << sigma_t << ", seed " << seed;
+          }
+          rejected_across += (true_offset > 6.0 && c.reason == "nis") ? 1 : 0;
+        }
+        if (view_radius_m > 10.0) {
+          EXPECT_GT(rejected_across, 0u) << "sigma_t " << sigma_t << ", seed " << seed;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ekfslam::loop
