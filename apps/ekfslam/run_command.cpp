@@ -20,6 +20,7 @@
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/io/dataset.hpp"
+#include "ekfslam/methods/loop_methods.hpp"
 #include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
@@ -187,6 +188,12 @@ int run_run(const RunOptions& opt) {
                         {"png_dir", opt.overlay.png_dir.string()},
                         {"frames", recorder->frames_written()},
                         {"ms_per_frame", recorder->ms_per_frame()}};
+  }
+  if (nlohmann::json loop = methods::write_method_outputs(*estimator, opt.out); !loop.is_null()) {
+    extra["loop"] = loop;  // ekf-fr-lc: trajectory_optimized.txt, loops.jsonl, graph.g2o
+    std::printf("loop closure: %zu submaps, %zu candidates, %zu loops accepted, %.1f ms\n",
+                loop["submaps"].get<std::size_t>(), loop["candidates"].get<std::size_t>(),
+                loop["accepted_loops"].get<std::size_t>(), loop["loop_ms"].get<double>());
   }
   writer.finish(summary, extra);
 

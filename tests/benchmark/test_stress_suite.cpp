@@ -10,6 +10,7 @@
 #include "ekfslam/benchmark/stress_suite.hpp"
 #include "ekfslam/benchmark/stress_table.hpp"
 #include "ekfslam/benchmark/suite.hpp"
+#include "ekfslam/methods/loop_methods.hpp"
 #include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/sim/scenarios.hpp"
@@ -60,7 +61,8 @@ TEST(StressSuite, SimulatedSequencesNameKnownScenariosAndLowerTheFrameRate) {
 
 TEST(StressSuite, RunsEveryMethodByDefault) {
   EXPECT_EQ(default_methods("stress"), methods::method_names());
-  EXPECT_EQ(default_methods("stress").size(), 7u);  // vro, ekf, ekf-fr and the 4 baselines
+  // vro, ekf, ekf-fr, the 4 baselines and, when built, ekf-fr-lc
+  EXPECT_EQ(default_methods("stress").size(), 7u + methods::loop_method_names().size());
   EXPECT_EQ(default_methods("paper-table1"), (std::vector<std::string>{"vro", "ekf", "ekf-fr"}));
 }
 

@@ -7,6 +7,7 @@
 #include "ekfslam/benchmark/parallel_for.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/methods/loop_methods.hpp"
 #include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_writer.hpp"
 
@@ -59,6 +60,10 @@ JobResult run_job(const Sequence& sequence, const Job& job, const RunnerOptions&
     extra["seed"] = job.seed ? nlohmann::json(*job.seed) : nlohmann::json(nullptr);
     extra["threads"] = 1;
     extra["config"] = config::config_to_json(cfg);
+    if (nlohmann::json loop = methods::write_method_outputs(*estimator, result.run_dir);
+        !loop.is_null()) {
+      extra["loop"] = loop;  // ekf-fr-lc: trajectory_optimized.txt, loops.jsonl, graph.g2o
+    }
     writer.finish(result.summary, extra);
     if (dataset->ground_truth()) {
       result.metrics =

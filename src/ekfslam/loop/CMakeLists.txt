@@ -2,5 +2,6 @@
 # processes, optimized with Ceres.
 ekfslam_add_module(loop
   SOURCES pose_graph.cpp g2o_file.cpp submap.cpp loop_closure.cpp loop_closing_estimator.cpp
+          loop_outputs.cpp
   DEPS ekfslam::pipeline ekfslam::frontend ekfslam::io ekfslam::core Ceres::ceres
   COMPONENT loop)

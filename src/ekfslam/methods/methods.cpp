@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ekfslam/methods/baseline_methods.hpp"
+#include "ekfslam/methods/loop_methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 
 namespace ekfslam::methods {
@@ -16,6 +17,9 @@ bool listed(const std::vector<std::string>& names, const std::string& method) {
 
 std::vector<std::string> method_names() {
   std::vector<std::string> names = pipeline::method_names();
+  for (const std::string& loop : loop_method_names()) {
+    names.push_back(loop);
+  }
   for (const std::string& baseline : baseline_method_names()) {
     names.push_back(baseline);
   }
@@ -23,7 +27,7 @@ std::vector<std::string> method_names() {
 }
 
 bool method_uses_seed(const std::string& method) {
-  if (listed(pipeline::method_names(), method)) {
+  if (listed(pipeline::method_names(), method) || listed(loop_method_names(), method)) {
     return true;
   }
   if (listed(baseline_method_names(), method)) {
@@ -38,6 +42,9 @@ std::unique_ptr<pipeline::Estimator> make_estimator(const std::string& method,
                                                     std::uint64_t seed) {
   if (listed(pipeline::method_names(), method)) {
     return pipeline::make_estimator(method, config, T_world_cam0, seed);
+  }
+  if (auto estimator = make_loop_estimator(method, config, T_world_cam0, seed)) {
+    return estimator;
   }
   if (auto estimator = make_baseline_estimator(method, config, T_world_cam0)) {
     return estimator;

@@ -13,7 +13,8 @@
 
 namespace ekfslam::methods {
 
-/// vro, ekf, ekf-fr, then the baselines (cv-rgbd, cv-icp, cv-rgbd-icp, cv-fast-icp).
+/// vro, ekf, ekf-fr, ekf-fr-lc (when built with loop closure), then the baselines (cv-rgbd, cv-icp,
+/// cv-rgbd-icp, cv-fast-icp).
 [[nodiscard]] std::vector<std::string> method_names();
 
 /// Whether a method draws random numbers (vro, ekf, ekf-fr: its runs differ by seed) or is

@@ -1,0 +1,54 @@
+#include "ekfslam/loop/loop_outputs.hpp"
+
+#include <fstream>
+
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/io/trajectory.hpp"
+#include "ekfslam/loop/g2o_file.hpp"
+
+namespace ekfslam::loop {
+
+nlohmann::json to_json(const LoopCandidate& c) {
+  nlohmann::json j = {
+      {"earlier", c.earlier}, {"later", c.later},       {"reach_d2", c.reach_d2},
+      {"matches", c.matches}, {"inliers", c.inliers},   {"inlier_rms_m", c.inlier_rms_m},
+      {"nis", c.nis},         {"accepted", c.accepted}, {"reason", c.reason}};
+  if (c.inliers > 0) {
+    const Quat& q = c.T_earlier_later.q;
+    j["T_earlier_later"] = {c.T_earlier_later.t.x(),
+                            c.T_earlier_later.t.y(),
+                            c.T_earlier_later.t.z(),
+                            q[1],
+                            q[2],
+                            q[3],
+                            q[0]};
+  }
+  return j;
+}
+
+nlohmann::json write_loop_outputs(const std::filesystem::path& dir,
+                                  const LoopClosingEstimator& estimator) {
+  io::write_tum_trajectory(dir / "trajectory_optimized.txt", estimator.optimized_trajectory());
+  const LoopClosure& loop = estimator.loop_closure();
+  write_g2o_file((dir / "graph.g2o").string(), loop.graph());
+  std::ofstream loops(dir / "loops.jsonl");
+  if (!loops) {
+    throw InputError("cannot write " + (dir / "loops.jsonl").string());
+  }
+  for (const LoopCandidate& c : estimator.candidates()) {
+    loops << to_json(c).dump() << '\n';
+  }
+  double optimize_ms = 0.0;
+  for (const PoseGraphSummary& s : loop.optimizations()) {
+    optimize_ms += s.solve_ms;
+  }
+  return {{"submaps", loop.submaps().size()},
+          {"nodes", loop.graph().node_count()},
+          {"candidates", estimator.candidates().size()},
+          {"accepted_loops", loop.accepted_loops()},
+          {"optimizations", loop.optimizations().size()},
+          {"loop_ms", estimator.loop_ms()},
+          {"optimize_ms", optimize_ms}};
+}
+
+}  // namespace ekfslam::loop

@@ -1,0 +1,34 @@
+// ekfslam built with loop closure (EKFSLAM_BUILD_LOOP): ekf-fr-lc.
+
+#include "ekfslam/methods/loop_methods.hpp"
+
+#include "ekfslam/loop/loop_closing_estimator.hpp"
+#include "ekfslam/loop/loop_outputs.hpp"
+
+namespace ekfslam::methods {
+
+std::vector<std::string> loop_method_names() {
+  return {"ekf-fr-lc"};
+}
+
+std::unique_ptr<pipeline::Estimator> make_loop_estimator(const std::string& method,
+                                                         const pipeline::MethodConfig& config,
+                                                         const core::Pose& T_world_cam0,
+                                                         std::uint64_t seed) {
+  if (method != "ekf-fr-lc") {
+    return nullptr;
+  }
+  // The loop closure's parameters are its defaults (loop/loop_closure.hpp) for now.
+  return std::make_unique<loop::LoopClosingEstimator>(
+      config.vro, config.ekf, loop::LoopClosureConfig{}, T_world_cam0, seed);
+}
+
+nlohmann::json write_method_outputs(const pipeline::Estimator& estimator,
+                                    const std::filesystem::path& dir) {
+  if (const auto* lc = dynamic_cast<const loop::LoopClosingEstimator*>(&estimator)) {
+    return loop::write_loop_outputs(dir, *lc);
+  }
+  return nullptr;
+}
+
+}  // namespace ekfslam::methods

@@ -1,0 +1,31 @@
+#pragma once
+// Loop closure as methods.hpp sees it: loop_methods.cpp when ekfslam is built with it
+// (EKFSLAM_BUILD_LOOP, Ceres), without_loop.cpp (no method) otherwise.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ekfslam/pipeline/estimator.hpp"
+#include "ekfslam/pipeline/pipeline_config.hpp"
+
+namespace ekfslam::methods {
+
+/// {"ekf-fr-lc"} with loop closure; empty without it.
+[[nodiscard]] std::vector<std::string> loop_method_names();
+
+/// The estimator of `method`; nullptr when it is not a loop-closure method.
+[[nodiscard]] std::unique_ptr<pipeline::Estimator> make_loop_estimator(
+    const std::string& method, const pipeline::MethodConfig& config, const core::Pose& T_world_cam0,
+    std::uint64_t seed);
+
+/// The run files a method writes besides the common ones (ekf-fr-lc:
+/// trajectory_optimized.txt, loops.jsonl, graph.g2o) into `dir`, after the run; returns
+/// what summary.json gets under "loop", or null for the other methods.
+nlohmann::json write_method_outputs(const pipeline::Estimator& estimator,
+                                    const std::filesystem::path& dir);
+
+}  // namespace ekfslam::methods

@@ -1,0 +1,21 @@
+// ekfslam built without loop closure (EKFSLAM_BUILD_LOOP=OFF): no such method.
+
+#include "ekfslam/methods/loop_methods.hpp"
+
+namespace ekfslam::methods {
+
+std::vector<std::string> loop_method_names() {
+  return {};
+}
+
+std::unique_ptr<pipeline::Estimator> make_loop_estimator(const std::string&,
+                                                         const pipeline::MethodConfig&,
+                                                         const core::Pose&, std::uint64_t) {
+  return nullptr;
+}
+
+nlohmann::json write_method_outputs(const pipeline::Estimator&, const std::filesystem::path&) {
+  return nullptr;
+}
+
+}  // namespace ekfslam::methods
