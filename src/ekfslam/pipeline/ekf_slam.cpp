@@ -197,9 +197,12 @@ void EkfSlamEstimator::start_process(const core::Pose& T_world_cam, const Mat7& 
                                      const frontend::FrameFeatures& features,
                                      const std::vector<std::size_t>& candidates,
                                      const camera::PinholeCamera& camera, FilterDiagnostics& diag) {
+  if (started_ && process_observer_) {
+    process_observer_(current_process());  // loop closure's hook: the process that ends here
+  }
+  T_world_start_ = T_world_cam;
   if (robocentric()) {
     // The process's frame is its first camera; P_pose is that camera's within it.
-    T_world_start_ = T_world_cam;
     state_ = filter::make_robocentric_state(P_pose, state_.next_feature_id);
   } else {
     state_ = filter::make_initial_state(T_world_cam, P_pose, state_.next_feature_id);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ekfslam/core/random.hpp"
@@ -17,6 +18,7 @@
 #include "ekfslam/filter/map_management.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
+#include "ekfslam/pipeline/filter_process.hpp"
 #include "ekfslam/pipeline/map_features.hpp"
 #include "ekfslam/pipeline/odometry_check.hpp"
 #include "ekfslam/pipeline/world_pose_covariance.hpp"
@@ -84,6 +86,14 @@ class EkfSlamEstimator : public Estimator {
   /// this with the frame's extracted features. The whole filter path runs as for a frame.
   StepResult process_features(double timestamp, frontend::FrameFeatures features,
                               const camera::PinholeCamera& camera);
+
+  /// Loop closure's hook (filter_process.hpp, docs/loop_closure.md): `observer` receives
+  /// each filter process as it ends, just before the next one starts.
+  void set_process_observer(FilterProcessObserver observer) {
+    process_observer_ = std::move(observer);
+  }
+  /// The filter process running now (filter_process.cpp).
+  FilterProcess current_process() const;
 
  private:
   /// Where a new process starts (a reset): a pose and its world covariance.
@@ -165,8 +175,8 @@ class EkfSlamEstimator : public Estimator {
   bool started_ = false;
   bool reset_pending_ = false;  ///< a VRO failure: ekf-fr starts anew at the next good frame
   filter::EkfState state_;
-  /// Robocentric: the process's first camera in the world (the state's origin is relative
-  /// to it); unused in the world frame.
+  /// Where the current process started: its first camera in the world (robocentric: the
+  /// state's origin is relative to it).
   core::Pose T_world_start_;
   frontend::Descriptors map_descriptors_;  ///< row i describes state_.features[i]
   /// The current process's anchor (reset: x̂_{k−1|k−1}) and the world covariance of the last
@@ -175,6 +185,9 @@ class EkfSlamEstimator : public Estimator {
   Mat7 world_pose_covariance_ = Mat7::Zero();
   OdometryChain odometry_;      ///< VRO since the current process started
   double odometry_gate_ = 0.0;  ///< χ²₆(odometry_check_probability)
+
+  // Loop closure's hook (filter_process.hpp).
+  FilterProcessObserver process_observer_;  ///< or none
 };
 
 }  // namespace ekfslam::pipeline
