@@ -39,6 +39,7 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_FALSE(ekf.odometry_check);  // (off by default too)
   EXPECT_FALSE(ekf.observe_range);
   EXPECT_EQ(ekf.frame, pipeline::FilterFrame::world);
+  EXPECT_EQ(defaults.method.ekf.frame, pipeline::FilterFrame::robocentric);
   EXPECT_EQ(ekf.consistency.bounds, filter::ConsistencyBounds::paper);
   // The paper's parameters themselves are the defaults.
   EXPECT_EQ(ekf.update.pixel_sigma_px, defaults.method.ekf.update.pixel_sigma_px);

@@ -74,13 +74,16 @@ TEST_F(EkfOnWall, BothMethodsTrackTheWallAndReportTheirStages) {
 }
 
 TEST_F(EkfOnWall, TheRobocentricFrameTracksAndReportsTheMapInTheWorld) {
-  // ekf.frame: robocentric re-anchors the state at every step; the poses, their covariance
-  // and the map still come out in the world frame, close to the world-frame filter's.
+  // ekf.frame: robocentric (the default) re-anchors the state at every step; the poses, their
+  // covariance and the map still come out in the world frame, close to the world-frame
+  // filter's (SPEC §3, config/paper.yaml).
   MethodConfig robocentric;
   robocentric.ekf.frame = FilterFrame::robocentric;
+  MethodConfig world_frame;
+  world_frame.ekf.frame = FilterFrame::world;
   for (const char* method : {"ekf", "ekf-fr"}) {
     const auto dataset = io::open_dataset(dir_->path() / "wall");
-    const auto world = make_estimator(method, {}, initial_pose(*dataset, 0, {}), 0);
+    const auto world = make_estimator(method, world_frame, initial_pose(*dataset, 0, {}), 0);
     const auto anchored = make_estimator(method, robocentric, initial_pose(*dataset, 0, {}), 0);
     Steps w;
     Steps a;

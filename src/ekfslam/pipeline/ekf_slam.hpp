@@ -60,12 +60,13 @@ struct EkfSlamConfig {
   /// (docs/method.md); false keeps the paper's NIS test alone.
   bool odometry_check = false;
   double odometry_check_probability = 0.999;
-  /// [extension] world keeps SPEC §3's world-frame state; robocentric re-expresses the state
-  /// in the frame of the previous camera before every step (filter::reanchor), so the
-  /// observation model is linearized where the pose is nearly exact and the unobservable
-  /// world pose gains no spurious information; the world pose and covariance are composed
-  /// outside the filter (docs/method.md).
-  FilterFrame frame = FilterFrame::world;
+  /// [extension] world keeps SPEC §3's world-frame state (config/paper.yaml); robocentric,
+  /// the default (measured better, docs/method.md), re-expresses the state in the frame of
+  /// the previous camera before every step (filter::reanchor), so that the observation model
+  /// is linearized where the pose is nearly exact and the unobservable world pose gains no
+  /// spurious information; the world pose and its covariance come from the state's origin
+  /// block (filter/ekf_state.hpp).
+  FilterFrame frame = FilterFrame::robocentric;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
