@@ -19,6 +19,20 @@ inline double ms_since(TimePoint start) {
   return std::chrono::duration<double, std::milli>(now() - start).count();
 }
 
+/// Adds the wall time of its scope to `total_ms` when it ends: one per stage of a step, so
+/// that the stage's code holds no timing of its own.
+class ScopedStageTimer {
+ public:
+  explicit ScopedStageTimer(double& total_ms) : total_ms_(total_ms), start_(now()) {}
+  ~ScopedStageTimer() { total_ms_ += ms_since(start_); }
+  ScopedStageTimer(const ScopedStageTimer&) = delete;
+  ScopedStageTimer& operator=(const ScopedStageTimer&) = delete;
+
+ private:
+  double& total_ms_;
+  TimePoint start_;
+};
+
 /// CPU time the calling thread has used so far [ms] (CLOCK_THREAD_CPUTIME_ID). Differences
 /// of it measure work done on this thread only: with OpenCV on one thread, a whole step.
 inline double thread_cpu_ms() {

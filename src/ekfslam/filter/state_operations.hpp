@@ -15,7 +15,7 @@ namespace ekfslam::filter {
 /// [Δr; Δq]): x_s ← f(x_s, u), P_ss ← F P_ss Fᵀ + G Q Gᵀ, P_sf ← F P_sf (landmarks are
 /// static, so only the pose rows and columns change; O(m)). Returns false and leaves the
 /// state unchanged when u or Q is not finite.
-bool predict(EkfState& state, const core::Pose& T_prev_cur, const Mat7& Q);
+[[nodiscard]] bool predict(EkfState& state, const core::Pose& T_prev_cur, const Mat7& Q);
 
 /// A feature to add: its camera-frame point at the current pose, that point's measurement
 /// covariance, and an opaque reference the filter stores (see FeatureInfo::descriptor_ref).

@@ -258,13 +258,49 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
                                                        const frontend::VroResult& vro,
                                                        filter::IndividualCompatibilityResult& icm,
                                                        FilterDiagnostics& diag) {
-  auto t = core::now();
-  // SPEC §4.B: prediction and individually compatible matches.
-  filter::predict(state_, vro.T_prev_cur, vro.covariance);
+  if (!predict(vro, diag)) {  // SPEC §4.B
+    return {};
+  }
+  icm = search(camera, diag);  // SPEC §4.B
+  if (icm.matches.size() < config_.min_icms_for_update) {
+    diag.update = UpdateOutcome::too_few_icms;  // none of them can be verified: no update
+    return {};
+  }
+  const std::vector<std::size_t> liis = find_low_innovation_inliers(camera, icm, diag);  // §4.C
+  if (liis.size() < config_.min_liis_for_update) {
+    diag.update = UpdateOutcome::no_consensus;  // unverified matches move nothing
+    return {};
+  }
+  std::vector<std::size_t> inliers = update_with_liis(camera, icm, liis, diag);  // SPEC §4.D
+  // With no consensus (min_liis_for_update 0 lets one through) or a failed update the HIIs
+  // would be gated against the bare prior: only the literal reading of SPEC §4.E does that.
+  if (diag.update == UpdateOutcome::update_failed && config_.min_liis_for_update > 0) {
+    return {};
+  }
+  rescue_high_innovation_inliers(camera, icm, inliers, diag);  // SPEC §4.E
+  if (config_.observe_range) {  // beyond the paper: filter/range_update.hpp
+    const core::ScopedStageTimer timer(diag.update_ms);
+    observe_inlier_ranges(icm, inliers, diag);
+  }
+  return record_inlier_nis(icm, inliers);  // for the consistency test (SPEC §5)
+}
+
+bool EkfSlamEstimator::predict(const frontend::VroResult& vro, FilterDiagnostics& diag) {
+  const core::ScopedStageTimer timer(diag.predict_match_ms);
+  if (!filter::predict(state_, vro.T_prev_cur, vro.covariance)) {
+    diag.update = UpdateOutcome::prediction_failed;
+    return false;
+  }
   if (config_.odometry_check) {
     odometry_.advance(vro.T_prev_cur, vro.covariance);  // only the check reads the chain
   }
-  icm = filter::find_individually_compatible_matches(
+  return true;
+}
+
+filter::IndividualCompatibilityResult EkfSlamEstimator::search(const camera::PinholeCamera& camera,
+                                                               FilterDiagnostics& diag) {
+  const core::ScopedStageTimer timer(diag.predict_match_ms);
+  filter::IndividualCompatibilityResult icm = filter::find_individually_compatible_matches(
       state_, map_descriptors_, vro_.current_features(), camera, config_.icm, config_.update);
   // SPEC §6: every feature counts one more step out of view, and those predicted visible
   // restart their count (record_predicted_visible sets it to 0).
@@ -276,56 +312,50 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
   }
   diag.predicted_visible = icm.predicted_visible.size();
   diag.icms = icm.matches.size();
-  diag.predict_match_ms += core::ms_since(t);
-  if (icm.matches.size() < config_.min_icms_for_update) {
-    diag.update = UpdateOutcome::too_few_icms;  // none of them can be verified: no update
-    return {};
-  }
-  t = core::now();
+  return icm;
+}
 
-  // SPEC §4.C: 3-point RANSAC inside the EKF → low-innovation inliers.
-  const filter::FilterRansacResult ransac = filter::find_low_innovation_inliers(
+std::vector<std::size_t> EkfSlamEstimator::find_low_innovation_inliers(
+    const camera::PinholeCamera& camera, const filter::IndividualCompatibilityResult& icm,
+    FilterDiagnostics& diag) {
+  const core::ScopedStageTimer timer(diag.ransac_ms);
+  filter::FilterRansacResult ransac = filter::find_low_innovation_inliers(
       state_, icm.matches, camera, config_.ransac, config_.update, rng_);
   diag.hypotheses = ransac.hypotheses;
-  diag.ransac_ms += core::ms_since(t);
-  if (ransac.low_innovation_inliers.size() < config_.min_liis_for_update) {
-    diag.update = UpdateOutcome::no_consensus;  // unverified matches move nothing
-    return {};
-  }
-  t = core::now();
+  return std::move(ransac.low_innovation_inliers);
+}
 
-  // SPEC §4.D: partial update 1 with the LIIs.
+std::vector<std::size_t> EkfSlamEstimator::update_with_liis(
+    const camera::PinholeCamera& camera, const filter::IndividualCompatibilityResult& icm,
+    const std::vector<std::size_t>& liis, FilterDiagnostics& diag) {
+  const core::ScopedStageTimer timer(diag.update_ms);
   std::vector<filter::Observation> observations;
-  filter::to_observations(icm.matches, ransac.low_innovation_inliers, observations);
-  std::vector<std::size_t> inliers;
-  const bool lii_update = filter::update(state_, observations, camera, config_.update).ok();
-  if (lii_update) {
-    inliers = ransac.low_innovation_inliers;
-  }
-  diag.liis = inliers.size();
-  // With no consensus (min_liis_for_update 0 lets one through) or a failed update the HIIs
-  // would be gated against the bare prior: only the literal reading of SPEC §4.E does that.
-  if (!lii_update && config_.min_liis_for_update > 0) {
+  filter::to_observations(icm.matches, liis, observations);
+  if (!filter::update(state_, observations, camera, config_.update).ok()) {
     diag.update = UpdateOutcome::update_failed;
-    diag.update_ms += core::ms_since(t);
     return {};
   }
-  diag.update = lii_update ? UpdateOutcome::updated : UpdateOutcome::update_failed;
+  diag.update = UpdateOutcome::updated;
+  diag.liis = liis.size();
+  return liis;
+}
 
-  // SPEC §4.E: partial update 2 with the high-innovation inliers.
+void EkfSlamEstimator::rescue_high_innovation_inliers(
+    const camera::PinholeCamera& camera, const filter::IndividualCompatibilityResult& icm,
+    std::vector<std::size_t>& inliers, FilterDiagnostics& diag) {
+  const core::ScopedStageTimer timer(diag.update_ms);
   const std::vector<std::size_t> hii = filter::find_high_innovation_inliers(
       state_, icm.matches, inliers, camera, config_.ransac, config_.update);
+  std::vector<filter::Observation> observations;
   filter::to_observations(icm.matches, hii, observations);
   if (!hii.empty() && filter::update(state_, observations, camera, config_.update).ok()) {
     inliers.insert(inliers.end(), hii.begin(), hii.end());
     diag.hiis = hii.size();
   }
+}
 
-  if (config_.observe_range) {  // beyond the paper: filter/range_update.hpp
-    observe_inlier_ranges(icm, inliers, diag);
-  }
-
-  // Their prior NIS feeds the consistency test (SPEC §5).
+std::vector<std::size_t> EkfSlamEstimator::record_inlier_nis(
+    const filter::IndividualCompatibilityResult& icm, const std::vector<std::size_t>& inliers) {
   std::vector<std::size_t> inlier_features;
   inlier_features.reserve(inliers.size());
   for (const std::size_t i : inliers) {
@@ -333,7 +363,6 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
     state_.features[m.feature].record_inlier(m.prior_nis);
     inlier_features.push_back(m.feature);
   }
-  diag.update_ms += core::ms_since(t);
   return inlier_features;
 }
 
@@ -394,9 +423,8 @@ void EkfSlamEstimator::hold_at(const camera::PinholeCamera& camera, const Proces
 
 bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_features,
                                         FilterDiagnostics& diag) {
-  const auto t = core::now();
+  const core::ScopedStageTimer timer(diag.consistency_ms);
   const filter::ConsistencyResult result = monitor_.test(state_, inlier_features);
-  diag.consistency_ms += core::ms_since(t);
   diag.tested = result.tested;
   diag.stable_features = result.stable;
   diag.pass_ratio = result.pass_ratio;

@@ -134,6 +134,30 @@ class EkfSlamEstimator : public Estimator {
                                        const frontend::VroResult& vro,
                                        filter::IndividualCompatibilityResult& icm,
                                        FilterDiagnostics& diag);
+  // The stages of filter_step, each timed into its diag field and reporting its outcome in
+  // diag.update. SPEC §4.B: the prediction with u_{k−1}, Q_{k−1}; false when they are not
+  // finite (the step is then skipped).
+  [[nodiscard]] bool predict(const frontend::VroResult& vro, FilterDiagnostics& diag);
+  // SPEC §4.B: the individually compatible matches, and the features' view counts (§6).
+  [[nodiscard]] filter::IndividualCompatibilityResult search(const camera::PinholeCamera& camera,
+                                                             FilterDiagnostics& diag);
+  // SPEC §4.C: the in-filter RANSAC's low-innovation inliers (indices into icm.matches).
+  [[nodiscard]] std::vector<std::size_t> find_low_innovation_inliers(
+      const camera::PinholeCamera& camera, const filter::IndividualCompatibilityResult& icm,
+      FilterDiagnostics& diag);
+  // SPEC §4.D: partial update 1; the LIIs when it succeeded (diag.update updated), none when
+  // it failed (update_failed).
+  [[nodiscard]] std::vector<std::size_t> update_with_liis(
+      const camera::PinholeCamera& camera, const filter::IndividualCompatibilityResult& icm,
+      const std::vector<std::size_t>& liis, FilterDiagnostics& diag);
+  // SPEC §4.E: the high-innovation inliers against the state after update 1, and partial
+  // update 2 with them; appended to `inliers` when it succeeded.
+  void rescue_high_innovation_inliers(const camera::PinholeCamera& camera,
+                                      const filter::IndividualCompatibilityResult& icm,
+                                      std::vector<std::size_t>& inliers, FilterDiagnostics& diag);
+  // SPEC §5: each inlier's prior NIS into its feature's record; the inliers' feature indices.
+  [[nodiscard]] std::vector<std::size_t> record_inlier_nis(
+      const filter::IndividualCompatibilityResult& icm, const std::vector<std::size_t>& inliers);
   // Beyond the paper: the range update of the step's inliers (indices into icm.matches).
   void observe_inlier_ranges(const filter::IndividualCompatibilityResult& icm,
                              const std::vector<std::size_t>& inliers, FilterDiagnostics& diag);

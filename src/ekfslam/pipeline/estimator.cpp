@@ -16,6 +16,8 @@ const char* to_string(UpdateOutcome outcome) {
       return "no_consensus";
     case UpdateOutcome::update_failed:
       return "update_failed";
+    case UpdateOutcome::prediction_failed:
+      return "prediction_failed";
   }
   return "unknown";
 }

@@ -39,14 +39,15 @@ struct FeatureRecord {
 
 /// What became of the step's map update (SPEC §4.C–E).
 enum class UpdateOutcome {
-  none,           ///< no search this step (the first frame, a repeated frame)
-  updated,        ///< partial update 1 with the LIIs, then the HII rescue
-  too_few_icms,   ///< fewer ICMs than EkfSlamConfig::min_icms_for_update: prediction only
-  no_consensus,   ///< fewer LIIs than EkfSlamConfig::min_liis_for_update: prediction only
-  update_failed,  ///< partial update 1 failed numerically: prediction only
+  none,               ///< no search this step (the first frame, a repeated frame)
+  updated,            ///< partial update 1 with the LIIs, then the HII rescue
+  too_few_icms,       ///< fewer ICMs than EkfSlamConfig::min_icms_for_update: prediction only
+  no_consensus,       ///< fewer LIIs than EkfSlamConfig::min_liis_for_update: prediction only
+  update_failed,      ///< partial update 1 failed numerically: prediction only
+  prediction_failed,  ///< the odometry's pose change or covariance was not finite: no step
 };
 
-/// "none", "updated", "too_few_icms", "no_consensus", "update_failed".
+/// "none", "updated", "too_few_icms", "no_consensus", "update_failed", "prediction_failed".
 const char* to_string(UpdateOutcome outcome);
 
 /// What an EKF step did (SPEC §4–§6), for the run log and the visualization.
