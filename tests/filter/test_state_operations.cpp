@@ -12,6 +12,7 @@
 #include "ekfslam/filter/ekf_update.hpp"
 #include "ekfslam/filter/feature_initialization.hpp"
 #include "ekfslam/filter/motion_model.hpp"
+#include "ekfslam/filter/reference_pose.hpp"
 #include "ekfslam/filter/state_operations.hpp"
 #include "filter_fixtures.hpp"
 #include "support/numerical_jacobian.hpp"
@@ -270,6 +271,28 @@ TEST(Reanchor, ExpressesTheMapInTheCameraFrameWithTheDenseJacobian) {
       }
     }
   }
+}
+
+TEST(Robocentric, CameraInReferenceComposesTheOriginWithTheDenseJacobian) {
+  core::RandomSource rng(211);
+  for (int s = 0; s < kSamples; ++s) {
+    const EkfState state = random_robocentric_state(rng, 3);
+    // Dense: g(x) = o ⊕ (r, q), its covariance J P Jᵀ with J = ∂g/∂x by central differences.
+    const Eigen::Index o = state.origin_offset();
+    const auto g = [o](const VecX& x) -> VecX {
+      return to_vector(propagate_pose(pose_from_vector(x.segment<7>(o)), pose_of(x)));
+    };
+    const MatX J = numerical_jacobian(g, state.x);
+    const PoseWithCovariance c = camera_in_reference(state);
+    EXPECT_TRUE(to_vector(c.T).isApprox(g(state.x), 1e-14));
+    EXPECT_LT(max_abs_diff(c.P, J * state.P * J.transpose()), 1e-8);
+    EXPECT_TRUE(exactly_symmetric(c.P));
+  }
+  // A world-frame state: its pose and pose block.
+  const EkfState world = test::random_state(rng, 2);
+  const PoseWithCovariance c = camera_in_reference(world);
+  EXPECT_EQ(to_vector(c.T), world.x.head<7>());
+  EXPECT_EQ(Mat7(c.P), Mat7(world.P.topLeftCorner<7, 7>()));
 }
 
 TEST(Robocentric, PredictAddRemoveAndNormalizeKeepTheOriginBlockLast) {

@@ -5,8 +5,8 @@
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
-#include "ekfslam/filter/motion_model.hpp"
 #include "ekfslam/filter/range_update.hpp"
+#include "ekfslam/filter/reference_pose.hpp"
 #include "ekfslam/filter/state_operations.hpp"
 #include "ekfslam/pipeline/step_from_vro.hpp"
 
@@ -173,20 +173,10 @@ Mat7 EkfSlamEstimator::process_pose_covariance() const {
   if (!robocentric()) {
     return state_.P.topLeftCorner<7, 7>();
   }
-  // T_start_cam = o ⊕ T_frame_cam over the joint covariance of [pose; origin], then carried
-  // into world coordinates with the start exact (as a world-frame process treats it).
-  Mat7 F;
-  Mat7 G;
-  const core::Pose T_start_cam =
-      filter::propagate_pose(state_.origin(), state_.T_world_cam(), &F, &G);
-  const Eigen::Index o = state_.origin_offset();
-  Eigen::Matrix<double, 7, 14> J;
-  J << G, F;
-  Eigen::Matrix<double, 14, 14> P_joint;
-  P_joint << state_.P.topLeftCorner<7, 7>(), state_.P.block<7, 7>(0, o), state_.P.block<7, 7>(o, 0),
-      state_.P.block<7, 7>(o, o);
-  return propagate_pose_covariance(T_world_start_, Mat7::Zero(), T_start_cam,
-                                   J * P_joint * J.transpose());
+  // The camera in the process's first camera, carried into world coordinates with that
+  // start exact (as a world-frame process treats it).
+  const filter::PoseWithCovariance in_start = filter::camera_in_reference(state_);
+  return propagate_pose_covariance(T_world_start_, Mat7::Zero(), in_start.T, in_start.P);
 }
 
 void EkfSlamEstimator::move_frame_to_camera() {
