@@ -159,9 +159,17 @@ Subcommand add_benchmark_command(CLI::App& app) {
   cmd->add_option("--data", opt->data,
                   "Folder searched for datasets (suite real); the TUM folder the stress suite "
                   "derives sequences from (optional)");
+  const auto listed = [](const std::vector<std::string>& names) {
+    std::string text;
+    for (const std::string& name : names) {
+      text += (text.empty() ? "" : ", ") + name;
+    }
+    return text;
+  };
   cmd->add_option("--methods", opt->methods,
-                  "Comma-separated methods (default: all of vro, ekf, ekf-fr, cv-rgbd, cv-icp, "
-                  "cv-rgbd-icp, cv-fast-icp)")
+                  "Comma-separated methods (default: all of " +
+                      listed(benchmark::default_methods("real")) +
+                      "; paper-table1: " + listed(benchmark::default_methods("paper-table1")) + ")")
       ->delimiter(',');
   cmd->add_option("--runs", opt->runs,
                   "Runs (seeds 0..N-1) of each method with randomness, default 3 (real, stress) "
