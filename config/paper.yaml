@@ -6,6 +6,8 @@
 features:
   detection_max_width: 0   # detect at full resolution (default 320: SIFT on a downscaled image)
   min_keypoints: 0         # one detection pass (default: adaptive detection)
+point_noise:
+  estimate_pixel_sigma: false  # σ = 1 px for R and the new landmarks (default: measured online)
 vro:
   retry_ratio: 0           # no relaxed-ratio retry after a failed match
   failure_motion: zero     # a failed step is zero motion (SPEC §8)

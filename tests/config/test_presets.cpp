@@ -40,6 +40,8 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_FALSE(ekf.observe_range);
   EXPECT_EQ(ekf.frame, pipeline::FilterFrame::world);
   EXPECT_EQ(defaults.method.ekf.frame, pipeline::FilterFrame::robocentric);
+  EXPECT_FALSE(ekf.keypoint_noise.enabled);
+  EXPECT_TRUE(defaults.method.ekf.keypoint_noise.enabled);
   EXPECT_EQ(ekf.consistency.bounds, filter::ConsistencyBounds::paper);
   // The paper's parameters themselves are the defaults.
   EXPECT_EQ(ekf.update.pixel_sigma_px, defaults.method.ekf.update.pixel_sigma_px);

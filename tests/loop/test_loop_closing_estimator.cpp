@@ -18,6 +18,7 @@ TEST(LoopClosingEstimator, EveryResetEndsASubmapAndWithoutLoopsItIsEkfFr) {
   // A pixel σ ten times the real one: ekf-fr resets (test_ekf_slam.cpp).
   pipeline::EkfSlamConfig ekf;
   ekf.update.pixel_sigma_px = 10.0;
+  ekf.keypoint_noise.enabled = false;  // not measured: kept at 10 px
   pipeline::EkfSlamEstimator ekf_fr({}, ekf, truth.front().T_world_cam, 3, /*with_reset=*/true);
   LoopClosingEstimator lc({}, ekf, {}, truth.front().T_world_cam, 3);
   std::size_t resets = 0;

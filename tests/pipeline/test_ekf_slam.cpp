@@ -151,6 +151,7 @@ TEST_F(EkfOnWall, AnOverestimatedCovarianceMakesEkfFrResetAndEkfNot) {
   // lower bound (a left failure), so ekf-fr resets; ekf ignores it.
   MethodConfig pessimistic;
   pessimistic.ekf.update.pixel_sigma_px = 10.0;
+  pessimistic.ekf.keypoint_noise.enabled = false;  // not measured: kept at 10 px
   std::size_t resets_fr = 0, resets_ekf = 0;
   for (const StepResult& step : run("ekf-fr", pessimistic).steps) {
     resets_fr += step.filter->reset ? 1 : 0;
@@ -172,6 +173,7 @@ TEST_F(EkfOnWall, AResetKeepsTheDriftBeforeItInTheReportedCovariance) {
   // anchor's own (world_pose_covariance.hpp), so it does not collapse at a reset.
   MethodConfig pessimistic;
   pessimistic.ekf.update.pixel_sigma_px = 10.0;
+  pessimistic.ekf.keypoint_noise.enabled = false;  // not measured: kept at 10 px
   const Steps s = run("ekf-fr", pessimistic);
   std::size_t resets = 0;
   for (std::size_t k = 1; k < s.steps.size(); ++k) {
@@ -207,10 +209,14 @@ TEST_F(EkfOnWall, SameSeedSameTrajectory) {
 }
 
 TEST_F(EkfOnWall, RecordedFeaturesAgreeWithTheStepsCountsAndChangeNothing) {
+  // The paper's fixed σ (1 px, far above what the rendered keypoints carry) makes ekf-fr
+  // reset, so that the check covers a reset's rerun too.
+  MethodConfig fixed_sigma;
+  fixed_sigma.ekf.keypoint_noise.enabled = false;
   std::size_t resets = 0;
   for (const char* method : {"ekf", "ekf-fr"}) {
-    const Steps plain = run(method);
-    const Steps recorded = run(method, {}, 0, "wall", true);
+    const Steps plain = run(method, fixed_sigma);
+    const Steps recorded = run(method, fixed_sigma, 0, "wall", true);
     ASSERT_EQ(plain.steps.size(), recorded.steps.size());
     for (std::size_t k = 0; k < plain.steps.size(); ++k) {
       EXPECT_EQ(plain.steps[k].T_world_cam.t, recorded.steps[k].T_world_cam.t) << method << k;

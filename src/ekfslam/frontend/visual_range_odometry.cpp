@@ -174,6 +174,7 @@ VroResult VisualRangeOdometry::match_and_fit(const MatchConfig& matching, core::
       match_descriptors(previous_.descriptors, current_.descriptors, matching);
   result.timing.matching_ms = core::ms_since(t0);
   result.matches = matches.size();
+  result.descriptor_matches = matches;
   if (matches.size() < config_.ransac.min_inliers) {
     return failure(VroStatus::too_few_matches, result);
   }
@@ -238,6 +239,11 @@ VroResult VisualRangeOdometry::match_and_fit(const MatchConfig& matching, core::
   result.T_prev_cur = T_prev_cur;
   result.covariance = *covariance;
   return result;
+}
+
+void VisualRangeOdometry::set_pixel_sigma_px(double sigma_px) {
+  extractor_.set_pixel_sigma_px(sigma_px);
+  config_.features.point_noise.pixel_sigma_px = sigma_px;
 }
 
 }  // namespace ekfslam::frontend

@@ -90,6 +90,8 @@ struct VroResult {
   bool retried = false;        ///< matched again with VroConfig::retry_ratio
   /// The inlier matches (indices into previous_features() / current_features()).
   std::vector<Match> inlier_matches;
+  /// Every descriptor match RANSAC ran on (the same indices; wrong ones included).
+  std::vector<Match> descriptor_matches;
   VroTiming timing;
 
   bool ok() const { return status == VroStatus::ok; }
@@ -124,6 +126,8 @@ class VisualRangeOdometry {
   void reset();
 
   const VroConfig& config() const { return config_; }
+  /// FeatureExtractor::set_pixel_sigma_px for the frames process() extracts from now on.
+  void set_pixel_sigma_px(double sigma_px);
 
  private:
   /// `result` with the failure status, zero motion and the failure covariance.

@@ -65,6 +65,7 @@ EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlam
     : vro_(vro),
       config_(config),
       monitor_(config.consistency),
+      keypoint_noise_(config.keypoint_noise, config.update.pixel_sigma_px),
       rng_(seed),
       with_reset_(with_reset),
       T_world_cam0_(T_world_cam0) {
@@ -91,6 +92,8 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
                                       const camera::PinholeCamera& camera) {
   StepResult step = step_from_vro(timestamp, vro, vro_.current_features(), records_features());
   FilterDiagnostics diag;
+  measure_keypoint_noise(vro, camera);  // beyond the paper: R of this step (SPEC §4.B)
+  diag.pixel_sigma_px = config_.update.pixel_sigma_px;
   filter::IndividualCompatibilityResult icm;  // the step's last search (SPEC §4.B)
   std::vector<std::size_t> inliers;           // its LIIs, then its HIIs
   const auto t0 = core::now();
@@ -344,6 +347,20 @@ void EkfSlamEstimator::rescue_high_innovation_inliers(
   }
 }
 
+void EkfSlamEstimator::measure_keypoint_noise(const frontend::VroResult& vro,
+                                              const camera::PinholeCamera& camera) {
+  if (!config_.keypoint_noise.enabled) {
+    return;
+  }
+  if (vro.ok()) {
+    keypoint_noise_.add(
+        frontend::reprojection_residuals_sq(vro_.previous_features(), vro_.current_features(),
+                                            vro.descriptor_matches, vro.T_prev_cur, camera));
+  }
+  config_.update.pixel_sigma_px = keypoint_noise_.sigma_px();
+  vro_.set_pixel_sigma_px(keypoint_noise_.sigma_px());  // new landmarks from the next frame on
+}
+
 std::vector<std::size_t> EkfSlamEstimator::record_inlier_nis(
     const filter::IndividualCompatibilityResult& icm, const std::vector<std::size_t>& inliers) {
   std::vector<std::size_t> inlier_features;
@@ -443,6 +460,7 @@ std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
   diag.stable_features = before.stable_features;
   diag.pass_ratio = before.pass_ratio;
   diag.stable_nis = before.stable_nis;
+  diag.pixel_sigma_px = before.pixel_sigma_px;
   diag.features_removed = before.features_removed + state_.feature_count();  // the old map
   diag.predict_match_ms = before.predict_match_ms;  // the first pass's time counts too
   diag.ransac_ms = before.ransac_ms;

@@ -16,6 +16,7 @@
 #include "ekfslam/filter/filter_ransac.hpp"
 #include "ekfslam/filter/individual_compatibility.hpp"
 #include "ekfslam/filter/map_management.hpp"
+#include "ekfslam/frontend/keypoint_noise.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
 #include "ekfslam/pipeline/filter_process.hpp"
@@ -37,6 +38,10 @@ struct EkfSlamConfig {
   filter::FilterRansacConfig ransac;
   filter::ConsistencyConfig consistency;
   filter::MapManagementConfig map;
+  /// [extension] The keypoints' pixel σ measured online from VRO's inlier residuals
+  /// (frontend/keypoint_noise.hpp), used for R (update.pixel_sigma_px is its starting value)
+  /// and for the new landmarks' covariances; enabled false keeps the paper's fixed σ.
+  frontend::KeypointNoiseConfig keypoint_noise;
   /// Beyond the paper (filter/range_update.hpp): after the pixel updates, observe every
   /// inlier's range in the current frame as well, gated at χ²₁(range_gate_probability).
   bool observe_range = false;
@@ -155,6 +160,9 @@ class EkfSlamEstimator : public Estimator {
   void rescue_high_innovation_inliers(const camera::PinholeCamera& camera,
                                       const filter::IndividualCompatibilityResult& icm,
                                       std::vector<std::size_t>& inliers, FilterDiagnostics& diag);
+  // Beyond the paper: VRO's inlier residuals into the keypoint-noise estimate, which sets
+  // R for this step and the frontend's point covariances from the next frame on.
+  void measure_keypoint_noise(const frontend::VroResult& vro, const camera::PinholeCamera& camera);
   // SPEC §5: each inlier's prior NIS into its feature's record; the inliers' feature indices.
   [[nodiscard]] std::vector<std::size_t> record_inlier_nis(
       const filter::IndividualCompatibilityResult& icm, const std::vector<std::size_t>& inliers);
@@ -194,6 +202,7 @@ class EkfSlamEstimator : public Estimator {
   frontend::VisualRangeOdometry vro_;
   EkfSlamConfig config_;
   filter::ConsistencyMonitor monitor_;
+  frontend::KeypointNoiseEstimator keypoint_noise_;  ///< sets config_.update.pixel_sigma_px
   core::RandomSource rng_;
   bool with_reset_;
   core::Pose T_world_cam0_;

@@ -62,6 +62,9 @@ struct FilterDiagnostics {
   /// d² of the pose against the VRO chain of the process (odometry_check.hpp), after the
   /// step's updates; 0 when not checked.
   double odometry_d2 = 0.0;
+  /// σ [px] of R at this step: the configured one, or the online estimate
+  /// (filter/pixel_noise_estimator.hpp).
+  double pixel_sigma_px = 0.0;
   std::size_t range_updates = 0;   ///< inliers whose range updated the filter (observe_range)
   std::size_t range_rejected = 0;  ///< inliers whose range failed its gate (observe_range)
   double range_nis_sum = 0.0;      ///< Σ ν²/S of the ranges used (observe_range)
