@@ -8,6 +8,7 @@ features:
   min_keypoints: 0         # one detection pass (default: adaptive detection)
 vro:
   retry_ratio: 0           # no relaxed-ratio retry after a failed match
+  guided_retry: false      # no guided (windowed) matching after a failed retry
   failure_motion: zero     # a failed step is zero motion (SPEC §8)
 ekf:
   min_icms_for_update: 0   # SPEC §4.E literally: every ICM gated as an HII against the prior

@@ -32,6 +32,7 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_EQ(vro.features.min_keypoints, 0);
   EXPECT_EQ(vro.features.depth_edge_radius_px, 0);
   EXPECT_EQ(vro.retry_ratio, 0.0);
+  EXPECT_FALSE(vro.guided_retry);
   EXPECT_EQ(vro.failure_motion, frontend::FailureMotion::zero);
   EXPECT_EQ(vro.fit, frontend::VroFit::horn);
   EXPECT_EQ(ekf.min_icms_for_update, 0u);

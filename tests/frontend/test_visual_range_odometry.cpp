@@ -233,6 +233,7 @@ TEST(VisualRangeOdometryRetry, ARelaxedRatioRecoversAStepOfAmbiguousMatches) {
   for (const double retry_ratio : {0.0, 0.95}) {
     VroConfig config;
     config.retry_ratio = retry_ratio;
+    config.guided_retry = false;  // the relaxed ratio alone
     VisualRangeOdometry vro(config);
     core::RandomSource rng(5);
     (void)vro.process_features(previous, rng);
@@ -249,6 +250,117 @@ TEST(VisualRangeOdometryRetry, ARelaxedRatioRecoversAStepOfAmbiguousMatches) {
       EXPECT_LT((result.T_prev_cur.t - truth.t).norm(), 0.01);
     }
   }
+}
+
+/// Frame k of the feature-level scene with its camera and a twin of every keypoint: the same
+/// descriptor 60 px to the right (beyond the guided window of 0.1 · 227 px) on a point 1 m
+/// to the right. Every global match ties with its twin, so no ratio ≤ 1 accepts it.
+FrameFeatures twinned_frame(const sim::FeatureScene& scene, std::size_t k,
+                            core::RandomSource& rng) {
+  FrameFeatures frame = scene.observe(k, rng);
+  frame.camera = scene.camera();
+  const FrameFeatures seen = frame;
+  for (std::size_t i = 0; i < seen.keypoints.size(); ++i) {
+    Keypoint twin = seen.keypoints[i];
+    twin.pixel += Vec2(60.0, 0.0);
+    twin.p_cam += Vec3(1.0, 0.0, 0.0);
+    frame.keypoints.push_back(twin);
+    frame.descriptors.push_back(seen.descriptors, i);
+  }
+  return frame;
+}
+
+FrameFeatures observed_with_camera(const sim::FeatureScene& scene, std::size_t k,
+                                   core::RandomSource& rng) {
+  FrameFeatures frame = scene.observe(k, rng);
+  frame.camera = scene.camera();
+  return frame;
+}
+
+core::Pose true_step(const sim::FeatureScene& scene, std::size_t from, std::size_t to) {
+  return core::compose(core::inverse(scene.true_pose(from)), scene.true_pose(to));
+}
+
+/// The step's motion within its own covariance (the scene's steps are 3 cm: VRO's error on
+/// them is 1–2 cm, the same with and without twins) and no match on a twin.
+void expect_motion_near(const VroResult& result, const core::Pose& truth,
+                        std::size_t current_keypoints) {
+  EXPECT_GE(result.inliers, 8u);
+  EXPECT_LT(translation_mahalanobis2(result, truth), 2.0 * kChi2_3dof_999);
+  EXPECT_LT(relative_error(result.T_prev_cur, truth).rotation_deg, 0.5);
+  for (const Match& m : result.inlier_matches) {
+    EXPECT_LT(m.current, current_keypoints / 2);
+  }
+}
+
+TEST(VisualRangeOdometryGuided, TheLastGoodMotionGuidesAStepOfTwinDescriptors) {
+  const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
+  for (const bool guided : {false, true}) {
+    VroConfig config;
+    config.guided_retry = guided;
+    VisualRangeOdometry vro(config);
+    core::RandomSource rng(12);
+    (void)vro.process_features(observed_with_camera(scene, 0, rng), rng);
+    const VroResult good = vro.process_features(observed_with_camera(scene, 1, rng), rng);
+    ASSERT_TRUE(good.ok());
+    EXPECT_EQ(good.guided, GuidedPrior::none);
+    const VroResult result = vro.process_features(twinned_frame(scene, 2, rng), rng);
+    EXPECT_TRUE(result.retried);
+    if (!guided) {
+      EXPECT_EQ(result.status, VroStatus::too_few_matches);
+      EXPECT_EQ(result.guided, GuidedPrior::none);
+      continue;
+    }
+    ASSERT_TRUE(result.ok()) << to_string(result.status);
+    EXPECT_EQ(result.guided, GuidedPrior::constant_velocity);
+    expect_motion_near(result, true_step(scene, 1, 2), vro.current_features().keypoints.size());
+  }
+}
+
+TEST(VisualRangeOdometryGuided, WithoutAGoodStepTheIdentityGuides) {
+  const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
+  VisualRangeOdometry vro{VroConfig{}};
+  core::RandomSource rng(13);
+  (void)vro.process_features(observed_with_camera(scene, 0, rng), rng);
+  const VroResult result = vro.process_features(twinned_frame(scene, 1, rng), rng);
+  ASSERT_TRUE(result.ok()) << to_string(result.status);
+  EXPECT_EQ(result.guided, GuidedPrior::identity);
+  expect_motion_near(result, true_step(scene, 0, 1), vro.current_features().keypoints.size());
+}
+
+TEST(VisualRangeOdometryGuided, AWrongLastMotionFallsBackToTheIdentity) {
+  // The good step spans frames 0 → 20 (0.6 m, ≈ 11°); the next one, 20 → 21, is one frame:
+  // the constant-velocity prior is off by 19 frames' motion, far beyond the window.
+  const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
+  VisualRangeOdometry vro{VroConfig{}};
+  core::RandomSource rng(14);
+  (void)vro.process_features(observed_with_camera(scene, 0, rng), rng);
+  ASSERT_TRUE(vro.process_features(observed_with_camera(scene, 20, rng), rng).ok());
+  const VroResult result = vro.process_features(twinned_frame(scene, 21, rng), rng);
+  ASSERT_TRUE(result.ok()) << to_string(result.status);
+  EXPECT_EQ(result.guided, GuidedPrior::identity);
+  expect_motion_near(result, true_step(scene, 20, 21), vro.current_features().keypoints.size());
+}
+
+TEST(VisualRangeOdometryGuided, FeaturesWithoutACameraAreNotGuided) {
+  const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
+  VisualRangeOdometry vro{VroConfig{}};
+  core::RandomSource rng(15);
+  (void)vro.process_features(scene.observe(0, rng), rng);
+  FrameFeatures twins = twinned_frame(scene, 1, rng);
+  twins.camera.reset();
+  const VroResult result = vro.process_features(twins, rng);
+  EXPECT_EQ(result.status, VroStatus::too_few_matches);
+  EXPECT_EQ(result.guided, GuidedPrior::none);
+}
+
+TEST(VisualRangeOdometryGuided, RejectsBadGuidedSettings) {
+  VroConfig config;
+  config.guided_radius_fraction = 0.0;
+  EXPECT_THROW(VisualRangeOdometry{config}, ConfigError);
+  config = VroConfig{};
+  config.guided_ratio = 1.5;
+  EXPECT_THROW(VisualRangeOdometry{config}, ConfigError);
 }
 
 TEST(VisualRangeOdometryFailureMotion, AFailedStepRepeatsTheLastGoodMotionWhenAsked) {

@@ -119,10 +119,12 @@ TEST_F(RunOnWall, WritesEveryFileWithOnePosePerFrame) {
   const std::string log = read_file(out.path() / "a" / "log.jsonl");
   EXPECT_EQ(count_lines(log), 8u);
   const auto first = nlohmann::json::parse(log.substr(0, log.find('\n')));
-  for (const char* key :
-       {"index", "timestamp", "keypoints", "matches", "inliers", "vro_failed", "ms_per_stage"}) {
+  for (const char* key : {"index", "timestamp", "keypoints", "matches", "inliers", "vro_failed",
+                          "vro_retried", "vro_guided", "vro_guided_prior", "ms_per_stage"}) {
     EXPECT_TRUE(first.contains(key)) << key;
   }
+  EXPECT_EQ(first.value("vro_guided", true), false);  // nothing failed: no guided retry
+  EXPECT_EQ(first.value("vro_guided_prior", ""), "none");
   // Every pose but the first (given, so exact) has a covariance, and the NEES of this short
   // dead-reckoning run against the truth is of a sensible size.
   const io::PoseCovariances covariances =

@@ -90,6 +90,9 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("failure_sigma_translation_m", c.method.vro.failure_sigma_translation_m, 1e-6, 100.0);
     v.number("failure_sigma_rotation", c.method.vro.failure_sigma_rotation, 1e-6, 10.0);
     v.number("retry_ratio", c.method.vro.retry_ratio, 0.0, 1.0);
+    v.flag("guided_retry", c.method.vro.guided_retry);
+    v.number("guided_radius_fraction", c.method.vro.guided_radius_fraction, 1e-6, 1.0);
+    v.number("guided_ratio", c.method.vro.guided_ratio, 1e-6, 1.0);
     v.choice("failure_motion", c.method.vro.failure_motion,
              ChoiceNames<frontend::FailureMotion>{
                  {"zero", frontend::FailureMotion::zero},

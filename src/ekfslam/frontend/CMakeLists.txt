@@ -3,7 +3,7 @@
 ekfslam_add_module(feature_types
   SOURCES features.cpp
   HEADERS features.hpp
-  DEPS ekfslam::core)
+  DEPS ekfslam::camera ekfslam::core)
 
 ekfslam_add_module(frontend
   SOURCES feature_extractor.cpp descriptor_matching.cpp rigid_ransac.cpp

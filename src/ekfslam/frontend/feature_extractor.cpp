@@ -215,6 +215,7 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
   if (detector_->sensitive) {
     try_pass(1.0, *detector_->sensitive);
   }
+  out.camera = frame.camera;
   return out;
 }
 

@@ -3,8 +3,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "ekfslam/camera/pinhole_camera.hpp"
 #include "ekfslam/core/types.hpp"
 
 namespace ekfslam::frontend {
@@ -71,6 +73,9 @@ struct Keypoint {
 struct FrameFeatures {
   std::vector<Keypoint> keypoints;
   Descriptors descriptors;  ///< one row per keypoint, same order
+  /// The camera model of the image the keypoints were found in (FeatureExtractor::extract
+  /// sets it; features made elsewhere may have none). VRO's guided retry projects with it.
+  std::optional<camera::PinholeCamera> camera;
   // Diagnostics for the run log.
   std::size_t detected = 0;                ///< keypoints the detector returned
   std::size_t dropped_invalid_range = 0;   ///< no valid 3-D point under the keypoint

@@ -3,10 +3,12 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
 #include "ekfslam/frontend/anisotropic_fit.hpp"
+#include "ekfslam/frontend/guided_matching.hpp"
 
 namespace ekfslam::frontend {
 namespace {
@@ -31,6 +33,19 @@ bool same_features(const FrameFeatures& a, const FrameFeatures& b) {
     }
   }
   return true;
+}
+
+/// Whether a step may be retried: its matches were too few, or too few of them agreed.
+bool retryable(const VroResult& r) {
+  return r.status == VroStatus::too_few_matches || r.status == VroStatus::too_few_inliers;
+}
+
+/// `later`, an attempt made after `earlier` failed, with the time of both.
+VroResult after(const VroResult& earlier, VroResult later) {
+  later.timing.matching_ms += earlier.timing.matching_ms;
+  later.timing.ransac_ms += earlier.timing.ransac_ms;
+  later.timing.covariance_ms += earlier.timing.covariance_ms;
+  return later;
 }
 
 }  // namespace
@@ -60,6 +75,10 @@ void validate(const VroConfig& c) {
                  c.matching.ratio);
   require_config(c.retry_ratio >= 0.0 && c.retry_ratio <= 1.0, "vro.retry_ratio",
                  "in [0, 1] (0 = no retry)", c.retry_ratio);
+  require_config(positive(c.guided_radius_fraction) && c.guided_radius_fraction <= 1.0,
+                 "vro.guided_radius_fraction", "in (0, 1]", c.guided_radius_fraction);
+  require_config(c.guided_ratio > 0.0 && c.guided_ratio <= 1.0, "vro.guided_ratio", "in (0, 1]",
+                 c.guided_ratio);
 }
 
 const char* to_string(VroStatus status) {
@@ -80,6 +99,18 @@ const char* to_string(VroStatus status) {
       return "no_covariance";
     case VroStatus::frozen_frame:
       return "frozen_frame";
+  }
+  return "unknown";
+}
+
+const char* to_string(GuidedPrior prior) {
+  switch (prior) {
+    case GuidedPrior::none:
+      return "none";
+    case GuidedPrior::constant_velocity:
+      return "constant_velocity";
+    case GuidedPrior::identity:
+      return "identity";
   }
   return "unknown";
 }
@@ -142,16 +173,28 @@ VroResult VisualRangeOdometry::process_features(FrameFeatures features, core::Ra
   }
 
   VroResult fitted = match_and_fit(config_.matching, rng, result);
-  const bool retryable =
-      fitted.status == VroStatus::too_few_matches || fitted.status == VroStatus::too_few_inliers;
-  if (retryable && config_.retry_ratio > config_.matching.ratio) {
+  if (retryable(fitted) && config_.retry_ratio > config_.matching.ratio) {
     MatchConfig relaxed = config_.matching;
     relaxed.ratio = config_.retry_ratio;
-    VroResult retry = match_and_fit(relaxed, rng, result);
-    retry.retried = true;
-    retry.timing.matching_ms += fitted.timing.matching_ms;
-    retry.timing.ransac_ms += fitted.timing.ransac_ms;
-    return with_failure_motion(std::move(retry));
+    fitted = after(fitted, match_and_fit(relaxed, rng, result));
+    fitted.retried = true;
+  }
+  if (retryable(fitted) && config_.guided_retry && current_.camera) {
+    // The last good motion first (constant velocity), then no motion.
+    std::vector<std::pair<GuidedPrior, core::Pose>> priors;
+    if (has_last_motion_) {
+      priors.emplace_back(GuidedPrior::constant_velocity, last_motion_);
+    }
+    priors.emplace_back(GuidedPrior::identity, core::Pose{});
+    for (const auto& [prior, T_prev_cur] : priors) {
+      const bool retried = fitted.retried;
+      fitted = after(fitted, guided_match_and_fit(T_prev_cur, rng, result));
+      fitted.retried = retried;
+      fitted.guided = prior;
+      if (fitted.ok()) {
+        break;
+      }
+    }
   }
   return with_failure_motion(std::move(fitted));
 }
@@ -169,17 +212,36 @@ VroResult VisualRangeOdometry::with_failure_motion(VroResult result) {
 VroResult VisualRangeOdometry::match_and_fit(const MatchConfig& matching, core::RandomSource& rng,
                                              VroResult result) const {
   // SPEC §2.3: match k−1 ↔ k.
-  auto t0 = core::now();
+  const auto t0 = core::now();
   const std::vector<Match> matches =
       match_descriptors(previous_.descriptors, current_.descriptors, matching);
   result.timing.matching_ms = core::ms_since(t0);
+  return fit_matches(matches, rng, std::move(result));
+}
+
+VroResult VisualRangeOdometry::guided_match_and_fit(const core::Pose& T_prev_cur,
+                                                    core::RandomSource& rng,
+                                                    VroResult result) const {
+  const camera::PinholeCamera& camera = *current_.camera;
+  const auto t0 = core::now();
+  const GuidedMatchConfig guided{radius_from_diagonal(camera, config_.guided_radius_fraction),
+                                 config_.guided_ratio};
+  const std::vector<Match> matches =
+      match_guided(predict_pixels(previous_.keypoints, T_prev_cur, camera), previous_.descriptors,
+                   current_.keypoints, current_.descriptors, guided);
+  result.timing.matching_ms = core::ms_since(t0);
+  return fit_matches(matches, rng, std::move(result));
+}
+
+VroResult VisualRangeOdometry::fit_matches(const std::vector<Match>& matches,
+                                           core::RandomSource& rng, VroResult result) const {
   result.matches = matches.size();
   if (matches.size() < config_.ransac.min_inliers) {
     return failure(VroStatus::too_few_matches, result);
   }
 
   // SPEC §2.4–2.5: RANSAC for T_prev_cur, mapping current points into the previous frame.
-  t0 = core::now();
+  auto t0 = core::now();
   std::vector<Vec3> src, dst;
   src.reserve(matches.size());
   dst.reserve(matches.size());

@@ -50,6 +50,16 @@ struct VroConfig {
   /// check kept) and run RANSAC on those; the 3-D RANSAC's min_inliers verifies what the
   /// looser ratio test no longer does. 0 (or ≤ matching.ratio) = no retry (the paper).
   double retry_ratio = 0.95;
+  /// [extension] Guided retry (docs/method.md): when the retry fails as well (too few
+  /// matches or inliers), match each reference keypoint only against the current keypoints
+  /// within guided_radius_fraction · the image diagonal of the pixel where the last good
+  /// step's motion (constant velocity) predicts it, then, if that fails too or there is no
+  /// good step yet, where the identity predicts it (guided_matching.hpp); the same RANSAC
+  /// verifies. Needs the features' camera (FrameFeatures::camera). false = none (the paper).
+  bool guided_retry = true;
+  double guided_radius_fraction = 0.1;
+  /// Lowe's ratio among the candidates of one window.
+  double guided_ratio = 0.8;
 };
 
 /// Throws ConfigError naming the field when a value is out of range.
@@ -68,6 +78,16 @@ enum class VroStatus {
 
 /// "ok", "first_frame", "too_few_keypoints", ...
 const char* to_string(VroStatus status);
+
+/// The motion prior of the guided retry a step ended with (VroConfig::guided_retry).
+enum class GuidedPrior {
+  none,               ///< no guided retry
+  constant_velocity,  ///< predicted with the last good step's motion
+  identity,           ///< predicted with no motion
+};
+
+/// "none", "constant_velocity", "identity".
+const char* to_string(GuidedPrior prior);
 
 struct VroTiming {
   double features_ms = 0.0;
@@ -88,6 +108,9 @@ struct VroResult {
   std::size_t inliers = 0;     ///< RANSAC inliers
   std::size_t iterations = 0;  ///< RANSAC hypotheses
   bool retried = false;        ///< matched again with VroConfig::retry_ratio
+  /// The prior of the guided retry (VroConfig::guided_retry) whose result this is: the
+  /// last one tried when none succeeded.
+  GuidedPrior guided = GuidedPrior::none;
   /// The inlier matches (indices into previous_features() / current_features()).
   std::vector<Match> inlier_matches;
   VroTiming timing;
@@ -134,6 +157,12 @@ class VisualRangeOdometry {
   /// SPEC §2.3–2.6 on previous_ ↔ current_ with `matching`, from `result` (keypoints set).
   VroResult match_and_fit(const MatchConfig& matching, core::RandomSource& rng,
                           VroResult result) const;
+  /// The guided retry with the prior T_prev_cur: windowed matches, then fit_matches.
+  VroResult guided_match_and_fit(const core::Pose& T_prev_cur, core::RandomSource& rng,
+                                 VroResult result) const;
+  /// SPEC §2.4–2.6 on `matches` (previous_ ↔ current_), from `result` (keypoints set).
+  VroResult fit_matches(const std::vector<Match>& matches, core::RandomSource& rng,
+                        VroResult result) const;
 
   VroConfig config_;
   FeatureExtractor extractor_;

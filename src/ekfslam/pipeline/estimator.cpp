@@ -41,6 +41,8 @@ StepResult step_from_vro(double timestamp, const frontend::VroResult& vro,
   step.vro_failed = vro.failed();
   step.vro_status = frontend::to_string(vro.status);
   step.vro_retried = vro.retried;
+  step.vro_guided = vro.guided != frontend::GuidedPrior::none;
+  step.vro_guided_prior = frontend::to_string(vro.guided);
   step.keypoints = vro.keypoints;
   step.detection_passes = current.detection_passes;
   step.matches = vro.matches;

@@ -98,6 +98,10 @@ struct StepResult {
   bool vro_failed = false;
   std::string vro_status;
   bool vro_retried = false;  ///< VRO matched again with the relaxed ratio (VroConfig::retry_ratio)
+  /// VRO's guided retry (VroConfig::guided_retry) ran; vro_guided_prior names the prior
+  /// of the result ("constant_velocity" or "identity"; "none" when it did not run).
+  bool vro_guided = false;
+  std::string vro_guided_prior = "none";
   std::size_t keypoints = 0;
   int detection_passes = 0;  ///< feature detector runs (FeatureConfig::min_keypoints)
   std::size_t matches = 0;

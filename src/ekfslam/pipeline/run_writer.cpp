@@ -32,6 +32,8 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
   j["vro_status"] = step.vro_status;
   j["vro_failed"] = step.vro_failed;
   j["vro_retried"] = step.vro_retried;
+  j["vro_guided"] = step.vro_guided;
+  j["vro_guided_prior"] = step.vro_guided_prior;
   j["frames_dropped"] = step.frames_dropped;
   j["ms_per_stage"] = stage_times_to_json(step.ms_per_stage);
   j["ms_total"] = step.total_ms();
