@@ -87,7 +87,7 @@ enum class GuidedPrior {
 };
 
 /// "none", "constant_velocity", "identity".
-const char* to_string(GuidedPrior prior);
+[[nodiscard]] const char* to_string(GuidedPrior prior);
 
 struct VroTiming {
   double features_ms = 0.0;
@@ -158,11 +158,11 @@ class VisualRangeOdometry {
   VroResult match_and_fit(const MatchConfig& matching, core::RandomSource& rng,
                           VroResult result) const;
   /// The guided retry with the prior T_prev_cur: windowed matches, then fit_matches.
-  VroResult guided_match_and_fit(const core::Pose& T_prev_cur, core::RandomSource& rng,
-                                 VroResult result) const;
+  [[nodiscard]] VroResult guided_match_and_fit(const core::Pose& T_prev_cur,
+                                               core::RandomSource& rng, VroResult result) const;
   /// SPEC §2.4–2.6 on `matches` (previous_ ↔ current_), from `result` (keypoints set).
-  VroResult fit_matches(const std::vector<Match>& matches, core::RandomSource& rng,
-                        VroResult result) const;
+  [[nodiscard]] VroResult fit_matches(const std::vector<Match>& matches, core::RandomSource& rng,
+                                      VroResult result) const;
 
   VroConfig config_;
   FeatureExtractor extractor_;
