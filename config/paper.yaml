@@ -6,8 +6,6 @@
 features:
   detection_max_width: 0   # detect at full resolution (default 320: SIFT on a downscaled image)
   min_keypoints: 0         # one detection pass (default: adaptive detection)
-point_noise:
-  estimate_pixel_sigma: false  # σ = 1 px for R and the new landmarks (default: measured online)
 vro:
   retry_ratio: 0           # no relaxed-ratio retry after a failed match
   guided_retry: false      # no guided (windowed) matching after a failed retry
@@ -17,3 +15,4 @@ ekf:
   min_liis_for_update: 0   # ... also when the in-filter RANSAC finds no consensus
   odometry_check: false    # the NIS test alone decides a reset
   frame: world             # SPEC §3's world-frame state, not re-anchored
+  estimate_pixel_sigma: false  # R with σ = 1 px (default: σ measured online from VRO)

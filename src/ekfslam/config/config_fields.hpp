@@ -59,12 +59,6 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("pixel_sigma_px", n.pixel_sigma_px, 1e-6, 100.0);
     v.number("range_sigma_base_m", n.range_sigma_base_m, 1e-6, 10.0);
     v.number("range_sigma_ratio", n.range_sigma_ratio, 0.0, 1.0);
-    frontend::KeypointNoiseConfig& k = c.method.ekf.keypoint_noise;
-    v.flag("estimate_pixel_sigma", k.enabled);
-    v.integer("pixel_sigma_window", k.window, std::size_t{1}, kMaxCount);
-    v.integer("pixel_sigma_min_residuals", k.min_residuals, std::size_t{1}, kMaxCount);
-    v.number("pixel_sigma_min_px", k.min_sigma_px, 1e-6, 100.0);
-    v.number("pixel_sigma_max_px", k.max_sigma_px, 1e-6, 100.0);
   });
 
   frontend::MatchConfig& m = c.method.vro.matching;
@@ -108,6 +102,12 @@ void visit_fields(Visitor& v, Config& c) {
   pipeline::EkfSlamConfig& e = c.method.ekf;
   v.section("ekf", [&] {
     v.number("pixel_sigma_px", e.update.pixel_sigma_px, 1e-6, 100.0);
+    frontend::KeypointNoiseConfig& k = e.keypoint_noise;
+    v.flag("estimate_pixel_sigma", k.enabled);
+    v.integer("pixel_sigma_window", k.window, std::size_t{1}, kMaxCount);
+    v.integer("pixel_sigma_min_residuals", k.min_residuals, std::size_t{1}, kMaxCount);
+    v.number("pixel_sigma_min_px", k.min_sigma_px, 1e-6, 100.0);
+    v.number("pixel_sigma_max_px", k.max_sigma_px, 1e-6, 100.0);
     v.number("initial_sigma_translation_m", e.initial_sigma_translation_m, 1e-9, 10.0);
     v.number("initial_sigma_rotation", e.initial_sigma_rotation, 1e-9, 1.0);
     v.number("search_gate_probability", e.icm.gate_probability, 0.5, 0.999999);

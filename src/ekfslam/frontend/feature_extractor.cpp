@@ -318,9 +318,4 @@ FrameFeatures FeatureExtractor::extract_pass(const io::Frame& frame, const cv::M
   return out;
 }
 
-void FeatureExtractor::set_pixel_sigma_px(double sigma_px) {
-  require_config(sigma_px > 0.0, "point_noise.pixel_sigma_px", "> 0", sigma_px);
-  config_.point_noise.pixel_sigma_px = sigma_px;
-}
-
 }  // namespace ekfslam::frontend

@@ -87,9 +87,6 @@ class FeatureExtractor {
   FrameFeatures extract(const io::Frame& frame) const;
 
   const FeatureConfig& config() const { return config_; }
-  /// σ [px] of the keypoints' pixel noise in the 3-D points' covariances from the next
-  /// frame on (the online estimate, keypoint_noise.hpp). Throws ConfigError if not > 0.
-  void set_pixel_sigma_px(double sigma_px);
 
  private:
   struct Detector;

@@ -10,14 +10,13 @@
 namespace ekfslam::frontend {
 
 void validate(const KeypointNoiseConfig& c) {
-  require_config(c.window >= 1, "point_noise.pixel_sigma_window", ">= 1",
-                 static_cast<double>(c.window));
+  require_config(c.window >= 1, "ekf.pixel_sigma_window", ">= 1", static_cast<double>(c.window));
   require_config(c.min_residuals >= 1 && c.min_residuals <= c.window,
-                 "point_noise.pixel_sigma_min_residuals", "in [1, point_noise.pixel_sigma_window]",
+                 "ekf.pixel_sigma_min_residuals", "in [1, ekf.pixel_sigma_window]",
                  static_cast<double>(c.min_residuals));
-  require_config(c.min_sigma_px > 0.0, "point_noise.pixel_sigma_min_px", "> 0", c.min_sigma_px);
-  require_config(c.max_sigma_px > c.min_sigma_px, "point_noise.pixel_sigma_max_px",
-                 "> point_noise.pixel_sigma_min_px", c.max_sigma_px);
+  require_config(c.min_sigma_px > 0.0, "ekf.pixel_sigma_min_px", "> 0", c.min_sigma_px);
+  require_config(c.max_sigma_px > c.min_sigma_px, "ekf.pixel_sigma_max_px",
+                 "> ekf.pixel_sigma_min_px", c.max_sigma_px);
 }
 
 std::vector<double> reprojection_residuals_sq(const FrameFeatures& previous,
@@ -45,7 +44,7 @@ KeypointNoiseEstimator::KeypointNoiseEstimator(const KeypointNoiseConfig& config
                                                double initial_sigma_px)
     : config_(config), sigma_px_(initial_sigma_px) {
   validate(config_);
-  require_config(initial_sigma_px > 0.0, "point_noise.pixel_sigma_px", "> 0", initial_sigma_px);
+  require_config(initial_sigma_px > 0.0, "ekf.pixel_sigma_px", "> 0", initial_sigma_px);
   window_.reserve(config_.window);
 }
 

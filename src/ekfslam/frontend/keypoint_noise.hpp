@@ -17,7 +17,9 @@
 // (1.907), until it settles; σ̂ = √(v/2). All descriptor matches are used, not only RANSAC's
 // inliers: RANSAC's 3-D threshold (a few pixels on a small ToF image) would cut the tail of a
 // large pixel noise and bias σ̂ low. The estimate depends on the frames only, never on the
-// filter's map: the consistency test that uses it still judges the map.
+// filter's map: the consistency test that uses it still judges the map. ekf and ekf-fr use
+// σ̂ for R only; a new landmark's covariance keeps the configured point noise (measured both
+// ways in docs/method.md).
 
 #include <cstddef>
 #include <span>

@@ -303,9 +303,4 @@ VroResult VisualRangeOdometry::fit_matches(const std::vector<Match>& matches,
   return result;
 }
 
-void VisualRangeOdometry::set_pixel_sigma_px(double sigma_px) {
-  extractor_.set_pixel_sigma_px(sigma_px);
-  config_.features.point_noise.pixel_sigma_px = sigma_px;
-}
-
 }  // namespace ekfslam::frontend

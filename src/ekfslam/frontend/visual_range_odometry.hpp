@@ -149,8 +149,6 @@ class VisualRangeOdometry {
   void reset();
 
   const VroConfig& config() const { return config_; }
-  /// FeatureExtractor::set_pixel_sigma_px for the frames process() extracts from now on.
-  void set_pixel_sigma_px(double sigma_px);
 
  private:
   /// `result` with the failure status, zero motion and the failure covariance.

@@ -357,8 +357,8 @@ void EkfSlamEstimator::measure_keypoint_noise(const frontend::VroResult& vro,
         frontend::reprojection_residuals_sq(vro_.previous_features(), vro_.current_features(),
                                             vro.descriptor_matches, vro.T_prev_cur, camera));
   }
+  // R only: a new landmark's covariance keeps the configured point noise (docs/method.md).
   config_.update.pixel_sigma_px = keypoint_noise_.sigma_px();
-  vro_.set_pixel_sigma_px(keypoint_noise_.sigma_px());  // new landmarks from the next frame on
 }
 
 std::vector<std::size_t> EkfSlamEstimator::record_inlier_nis(

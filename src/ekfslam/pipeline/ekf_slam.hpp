@@ -38,9 +38,10 @@ struct EkfSlamConfig {
   filter::FilterRansacConfig ransac;
   filter::ConsistencyConfig consistency;
   filter::MapManagementConfig map;
-  /// [extension] The keypoints' pixel σ measured online from VRO's inlier residuals
-  /// (frontend/keypoint_noise.hpp), used for R (update.pixel_sigma_px is its starting value)
-  /// and for the new landmarks' covariances; enabled false keeps the paper's fixed σ.
+  /// [extension] R's pixel σ measured online from VRO's descriptor matches
+  /// (frontend/keypoint_noise.hpp; update.pixel_sigma_px is its starting value). A new
+  /// landmark's covariance keeps the configured point noise (docs/method.md: measured both
+  /// ways). enabled false keeps the paper's fixed σ.
   frontend::KeypointNoiseConfig keypoint_noise;
   /// Beyond the paper (filter/range_update.hpp): after the pixel updates, observe every
   /// inlier's range in the current frame as well, gated at χ²₁(range_gate_probability).
@@ -160,8 +161,8 @@ class EkfSlamEstimator : public Estimator {
   void rescue_high_innovation_inliers(const camera::PinholeCamera& camera,
                                       const filter::IndividualCompatibilityResult& icm,
                                       std::vector<std::size_t>& inliers, FilterDiagnostics& diag);
-  // Beyond the paper: VRO's inlier residuals into the keypoint-noise estimate, which sets
-  // R for this step and the frontend's point covariances from the next frame on.
+  // Beyond the paper: VRO's residuals into the keypoint-noise estimate, which sets R for
+  // this step.
   void measure_keypoint_noise(const frontend::VroResult& vro, const camera::PinholeCamera& camera);
   // SPEC §5: each inlier's prior NIS into its feature's record; the inliers' feature indices.
   [[nodiscard]] std::vector<std::size_t> record_inlier_nis(
