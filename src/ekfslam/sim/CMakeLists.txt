@@ -11,5 +11,6 @@ ekfslam_add_module(sim
     simulation.cpp
     loop_renderer.cpp
     feature_simulation.cpp
+    twin_rooms.cpp
   DEPS ekfslam::io ekfslam::feature_types ekfslam::camera ekfslam::core embree opencv_core opencv_imgproc
   COMPONENT sim)

@@ -257,7 +257,7 @@ void AlbedoSampler::forget_cells() {
 
 double AlbedoSampler::octave_sum(const Material& material, const Vec3& p, const Vec3& n,
                                  double footprint) {
-  const auto [s, t] = triplanar_coordinates(p, n);
+  const auto [s, t] = triplanar_coordinates(p - material.texture_origin, n);
   const auto& seeds = octave_seeds(material.seed);
   const double inverse_footprint = 1.0 / std::max(footprint, 1e-6);
   Cache& c = cache_;

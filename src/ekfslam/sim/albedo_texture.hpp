@@ -16,12 +16,17 @@ struct Material {
   double albedo = 0.5;    ///< mean albedo
   double contrast = 0.6;  ///< relative amplitude of the texture around the mean
   std::uint64_t seed = 0;
+  /// The texture is laid in the world shifted by this: the albedo at p is that of the
+  /// texture at p − texture_origin. Two copies of a surface, one moved by d, look the same
+  /// when the copy's material has texture_origin += d (sim/twin_rooms.hpp). Zero: the
+  /// texture's own frame is the world's (subtracting 0 is exact, the same values).
+  Vec3 texture_origin = Vec3::Zero();
 };
 
 /// Albedo in [0.02, 1] at surface point `p` with normal `n` (triplanar: the texture lies in
-/// the coordinate plane most facing the normal). `footprint` [m] is the width of the patch
-/// one pixel sees: octaves finer than ~2 footprints fade out, as the pixel integrates them
-/// (no aliasing shimmer between frames).
+/// the coordinate plane most facing the normal; at p − material.texture_origin). `footprint` [m] is
+/// the width of the patch one pixel sees: octaves finer than ~2 footprints fade out, as the pixel
+/// integrates them (no aliasing shimmer between frames).
 double albedo(const Material& material, const Vec3& p, const Vec3& n, double footprint);
 
 /// Value noise in [0, 1] on the unit lattice, C1-smooth, deterministic in `seed`.

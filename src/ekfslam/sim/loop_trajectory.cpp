@@ -98,8 +98,11 @@ std::pair<Vec2, Vec2> LoopPath::bounds() const {
 
 core::Pose robot_camera_pose(const LoopPath& path, const Terrain& terrain, const RobotMount& mount,
                              double s) {
-  const Vec2 p = path.point(s);
-  const Vec2 f = path.heading(s);
+  return robot_camera_pose(path.point(s), path.heading(s), terrain, mount);
+}
+
+core::Pose robot_camera_pose(const Vec2& p, const Vec2& f, const Terrain& terrain,
+                             const RobotMount& mount) {
   const Vec2 right(f.y(), -f.x());  // X right, Z forward, Y down
   const auto ground = [&](const Vec2& q) {
     return Vec3(q.x(), -terrain.elevation(q.x(), q.y()), q.y());

@@ -50,6 +50,10 @@ struct RobotMount {
 /// T_world_cam of the robot at arc length s on the terrain.
 core::Pose robot_camera_pose(const LoopPath& path, const Terrain& terrain, const RobotMount& mount,
                              double s);
+/// T_world_cam of the robot on the terrain at ground point `p` (x, z), heading along the
+/// unit horizontal direction `heading` (x, z): the same pose for any path through p.
+core::Pose robot_camera_pose(const Vec2& p, const Vec2& heading, const Terrain& terrain,
+                             const RobotMount& mount);
 
 /// The loop driven at `speed_mps`, one pose per frame at `fps`, the speed adjusted slightly
 /// so that a whole number of frames ends exactly at the start: frames = round(L/(v/fps)) + 1.
