@@ -61,16 +61,28 @@ TwinRoomsRun run_twin_rooms(const pipeline::EkfSlamConfig& ekf, std::uint64_t se
   const sim::TofCamera camera{sim::TofCameraConfig{}};
   const pipeline::MethodConfig config;  // the defaults `ekfslam run` uses
   const core::Pose T0 = run.rooms.trajectory.front().T_world_cam;
-  pipeline::EkfSlamEstimator ekf_fr(config.vro, ekf, T0, seed, /*with_reset=*/true);
-  LoopClosingEstimator lc(config.vro, ekf, LoopClosureConfig{}, T0, seed);
+  std::vector<io::Frame> frames;
   for (std::size_t k = 0; k < run.rooms.trajectory.size(); ++k) {
     const io::StampedPose& at = run.rooms.trajectory[k];
     core::RandomSource noise = sim::frame_noise_source(seed, k);
-    const io::Frame frame = camera.render(run.rooms.scene, at.T_world_cam, at.timestamp, noise);
-    run.ekf_fr.push_back({at.timestamp, ekf_fr.process(frame).T_world_cam});
-    run.lc_online.push_back({at.timestamp, lc.process(frame).T_world_cam});
+    frames.push_back(camera.render(run.rooms.scene, at.T_world_cam, at.timestamp, noise));
+  }
+  LoopClosingEstimator lc(config.vro, ekf, LoopClosureConfig{}, T0, seed);
+  for (const io::Frame& frame : frames) {
+    run.lc_online.push_back({frame.timestamp, lc.process(frame).T_world_cam});
   }
   run.lc_optimized = lc.optimized_trajectory();
+  // Without an accepted loop ekf-fr-lc reports ekf-fr's poses bit for bit
+  // (test_loop_closing_estimator.cpp): ekf-fr itself runs only when a loop was accepted,
+  // which keeps the sanitizer build's run short.
+  if (lc.loop_closure().accepted_loops() == 0) {
+    run.ekf_fr = run.lc_online;
+  } else {
+    pipeline::EkfSlamEstimator ekf_fr(config.vro, ekf, T0, seed, /*with_reset=*/true);
+    for (const io::Frame& frame : frames) {
+      run.ekf_fr.push_back({frame.timestamp, ekf_fr.process(frame).T_world_cam});
+    }
+  }
   run.submaps = lc.loop_closure().submaps();
   run.candidates = lc.candidates();
   run.accepted = lc.loop_closure().accepted_loops();
