@@ -62,9 +62,6 @@ class KeypointNoiseEstimator {
 
   /// σ̂ [px], clamped to [min_sigma_px, max_sigma_px]; the initial σ before min_residuals.
   double sigma_px() const { return sigma_px_; }
-  /// The robust v (per-axis variance of r) of `residuals_sq`; exposed for the tests.
-  [[nodiscard]] static double residual_variance(const std::vector<double>& residuals_sq,
-                                                std::vector<double>& scratch);
   /// Residuals in the window.
   std::size_t residuals() const { return window_.size(); }
 
