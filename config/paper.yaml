@@ -16,3 +16,4 @@ ekf:
   odometry_check: false    # the NIS test alone decides a reset
   frame: world             # SPEC §3's world-frame state, not re-anchored
   estimate_pixel_sigma: false  # R with σ = 1 px (default: σ measured online from VRO)
+  shared_odometry: ignore      # Q = VRO's covariance as it is (SPEC §4.B)

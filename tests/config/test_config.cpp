@@ -105,6 +105,10 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
   EXPECT_NE(
       error_of("ekf:\n  odometry_check_probability: 1\n").find("ekf.odometry_check_probability"),
       std::string::npos);
+  EXPECT_EQ(parse_config("ekf:\n  shared_odometry: inflate\n", "s.yaml").method.ekf.shared_odometry,
+            pipeline::SharedOdometry::inflate);
+  EXPECT_NE(error_of("ekf:\n  shared_odometry: twice\n").find("ekf.shared_odometry"),
+            std::string::npos);
   EXPECT_NE(error_of("ekf:\n  range_gate_probability: 1.5\n").find("ekf.range_gate_probability"),
             std::string::npos);
 }

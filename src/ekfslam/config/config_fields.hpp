@@ -127,6 +127,9 @@ void visit_fields(Visitor& v, Config& c) {
         "frame", e.frame,
         ChoiceNames<pipeline::FilterFrame>{{"world", pipeline::FilterFrame::world},
                                            {"robocentric", pipeline::FilterFrame::robocentric}});
+    v.choice("shared_odometry", e.shared_odometry,
+             ChoiceNames<pipeline::SharedOdometry>{{"ignore", pipeline::SharedOdometry::ignore},
+                                                   {"inflate", pipeline::SharedOdometry::inflate}});
   });
 
   filter::ConsistencyConfig& t = e.consistency;

@@ -145,6 +145,9 @@ class VisualRangeOdometry {
   /// Features of the reference frame that call matched against.
   const FrameFeatures& previous_features() const { return previous_; }
 
+  /// Whether the next process() matches against current_features() (see process()).
+  bool current_becomes_reference() const { return current_is_next_; }
+
   /// Forgets the reference frame: the next process() is a first frame.
   void reset();
 

@@ -1,5 +1,6 @@
 #include "ekfslam/pipeline/ekf_slam.hpp"
 
+#include <algorithm>
 #include <utility>
 
 #include "ekfslam/core/chi_square.hpp"
@@ -57,6 +58,27 @@ std::vector<FeatureRecord> feature_records(const filter::EkfState& state,
   return records;
 }
 
+/// Sets mask[k] for each of `keypoints`.
+void mark(std::vector<bool>& mask, const std::vector<std::size_t>& keypoints) {
+  for (const std::size_t k : keypoints) {
+    mask[k] = true;
+  }
+}
+
+/// Sets mask[keypoint] for each ICM of `icm` whose feature is among `inlier_features`: the
+/// keypoints the map observed at this step.
+void mark_observed_keypoints(const filter::IndividualCompatibilityResult& icm,
+                             const std::vector<std::size_t>& inlier_features,
+                             std::vector<bool>& mask) {
+  std::vector<std::size_t> inliers = inlier_features;
+  std::sort(inliers.begin(), inliers.end());
+  for (const filter::IndividuallyCompatibleMatch& m : icm.matches) {
+    if (std::binary_search(inliers.begin(), inliers.end(), m.feature)) {
+      mask[m.keypoint] = true;
+    }
+  }
+}
+
 }  // namespace
 
 EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlamConfig& config,
@@ -92,6 +114,7 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
                                       const camera::PinholeCamera& camera) {
   StepResult step = step_from_vro(timestamp, vro, vro_.current_features(), records_features());
   FilterDiagnostics diag;
+  current_in_map_.assign(vro_.current_features().keypoints.size(), false);
   measure_keypoint_noise(vro, camera);  // beyond the paper: R of this step (SPEC §4.B)
   diag.pixel_sigma_px = config_.update.pixel_sigma_px;
   filter::IndividualCompatibilityResult icm;  // the step's last search (SPEC §4.B)
@@ -101,10 +124,11 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
   if (!started_) {
     // SPEC §3: the first process starts at the first frame, whose keypoints seed the map.
     const frontend::FrameFeatures& features = vro_.current_features();
-    start_process(T_world_cam0_,
-                  diagonal_pose_covariance(config_.initial_sigma_translation_m,
-                                           config_.initial_sigma_rotation),
-                  features, all_indices(features.keypoints.size()), camera, diag);
+    mark(current_in_map_,
+         start_process(T_world_cam0_,
+                       diagonal_pose_covariance(config_.initial_sigma_translation_m,
+                                                config_.initial_sigma_rotation),
+                       features, all_indices(features.keypoints.size()), camera, diag));
     started_ = true;
   } else if (vro.status == frontend::VroStatus::frozen_frame) {
     // The frame repeats the reference exactly: no new measurement (a stalled sensor, or
@@ -141,6 +165,11 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
     } else {
       add_new_features(camera, vro, icm, diag);  // SPEC §6
     }
+  }
+  mark_observed_keypoints(icm, inliers, current_in_map_);
+  // (A reset's rerun marked frame k−1's keypoints in reference_in_map_ for its prediction.)
+  if (vro_.current_becomes_reference()) {
+    reference_in_map_ = current_in_map_;  // the next step's VRO matches against this frame
   }
   if (records_features()) {
     diag.features = feature_records(state_, frame_in_world(), icm, inliers, diag.liis);
@@ -186,10 +215,12 @@ void EkfSlamEstimator::move_frame_to_camera() {
   static_cast<void>(filter::reanchor(state_));
 }
 
-void EkfSlamEstimator::start_process(const core::Pose& T_world_cam, const Mat7& P_pose,
-                                     const frontend::FrameFeatures& features,
-                                     const std::vector<std::size_t>& candidates,
-                                     const camera::PinholeCamera& camera, FilterDiagnostics& diag) {
+std::vector<std::size_t> EkfSlamEstimator::start_process(const core::Pose& T_world_cam,
+                                                         const Mat7& P_pose,
+                                                         const frontend::FrameFeatures& features,
+                                                         const std::vector<std::size_t>& candidates,
+                                                         const camera::PinholeCamera& camera,
+                                                         FilterDiagnostics& diag) {
   if (started_ && process_observer_) {
     process_observer_(current_process());  // loop closure's hook: the process that ends here
   }
@@ -203,16 +234,16 @@ void EkfSlamEstimator::start_process(const core::Pose& T_world_cam, const Mat7& 
   odometry_.restart(T_world_cam, P_pose);
   map_descriptors_ =
       frontend::Descriptors(features.descriptors.kind(), features.descriptors.dimension());
-  initialize_features(features, candidates, camera, diag);
+  return initialize_features(features, candidates, camera, diag);
 }
 
-void EkfSlamEstimator::initialize_features(const frontend::FrameFeatures& features,
-                                           const std::vector<std::size_t>& candidates,
-                                           const camera::PinholeCamera& camera,
-                                           FilterDiagnostics& diag) {
+std::vector<std::size_t> EkfSlamEstimator::initialize_features(
+    const frontend::FrameFeatures& features, const std::vector<std::size_t>& candidates,
+    const camera::PinholeCamera& camera, FilterDiagnostics& diag) {
   const std::size_t wanted = filter::features_wanted(state_.feature_count(), config_.map);
+  std::vector<std::size_t> added;
   if (wanted == 0 || candidates.empty()) {
-    return;
+    return added;
   }
   std::vector<Vec2> pixels;
   pixels.reserve(candidates.size());
@@ -223,14 +254,17 @@ void EkfSlamEstimator::initialize_features(const frontend::FrameFeatures& featur
       filter::select_new_features(pixels, camera.width(), camera.height(), wanted, rng_);
   std::vector<filter::NewFeature> new_features;
   new_features.reserve(chosen.size());
+  added.reserve(chosen.size());
   for (const std::size_t c : chosen) {
     const std::size_t k = candidates[c];
     const frontend::Keypoint& kp = features.keypoints[k];
     new_features.push_back({kp.p_cam, kp.p_cam_covariance, map_descriptors_.size()});
+    added.push_back(k);
     map_descriptors_.push_back(features.descriptors, k);
   }
   filter::add_features(state_, new_features);
   diag.features_added += new_features.size();
+  return added;
 }
 
 void EkfSlamEstimator::remove_obsolete_features(FilterDiagnostics& diag) {
@@ -280,7 +314,10 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
 
 bool EkfSlamEstimator::predict(const frontend::VroResult& vro, FilterDiagnostics& diag) {
   const core::ScopedStageTimer timer(diag.predict_match_ms);
-  if (!filter::predict(state_, vro.T_prev_cur, vro.covariance)) {
+  if (vro.ok() && config_.shared_odometry == SharedOdometry::inflate) {
+    diag.odometry_inflation = shared_odometry_inflation(vro.inlier_matches, reference_in_map_);
+  }
+  if (!filter::predict(state_, vro.T_prev_cur, diag.odometry_inflation * vro.covariance)) {
     diag.update = UpdateOutcome::prediction_failed;
     return false;
   }
@@ -424,7 +461,9 @@ void EkfSlamEstimator::hold_at(const camera::PinholeCamera& camera, const Proces
                                const frontend::VroResult& vro, FilterDiagnostics& diag) {
   diag.features_removed += state_.feature_count();
   world_covariance_.anchor(start.T_world_cam, start.world_covariance);
-  start_process(start.T_world_cam, vro.covariance, vro_.current_features(), {}, camera, diag);
+  // No candidates: no features, nothing marked.
+  static_cast<void>(
+      start_process(start.T_world_cam, vro.covariance, vro_.current_features(), {}, camera, diag));
   diag.reset = true;
 }
 
@@ -467,7 +506,10 @@ std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
   diag.update_ms = before.update_ms;
   diag.consistency_ms = before.consistency_ms;
   world_covariance_.anchor(start.T_world_cam, start.world_covariance);
-  start_process(start.T_world_cam, P_pose, vro_.previous_features(), candidates, camera, diag);
+  // The new map's points are keypoints of frame k−1, VRO's reference of step k.
+  reference_in_map_.assign(vro_.previous_features().keypoints.size(), false);
+  mark(reference_in_map_, start_process(start.T_world_cam, P_pose, vro_.previous_features(),
+                                        candidates, camera, diag));
   diag.reset = true;
   return filter_step(camera, vro, icm, diag);  // step k again, in the new process
 }
@@ -493,7 +535,8 @@ bool EkfSlamEstimator::restart_if_unhealthy(const camera::PinholeCamera& camera,
     candidates.push_back(m.current);
   }
   world_covariance_.anchor(T_world_previous, world_pose_covariance_);
-  start_process(T, P_pose, vro_.current_features(), candidates, camera, diag);
+  mark(current_in_map_,
+       start_process(T, P_pose, vro_.current_features(), candidates, camera, diag));
   diag.reset = true;
   diag.reset_reason = finite ? "covariance" : "non_finite";
   return true;
@@ -513,7 +556,7 @@ void EkfSlamEstimator::add_new_features(const camera::PinholeCamera& camera,
       candidates.push_back(m.current);
     }
   }
-  initialize_features(vro_.current_features(), candidates, camera, diag);
+  mark(current_in_map_, initialize_features(vro_.current_features(), candidates, camera, diag));
 }
 
 }  // namespace ekfslam::pipeline

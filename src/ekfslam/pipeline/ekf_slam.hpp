@@ -22,6 +22,7 @@
 #include "ekfslam/pipeline/filter_process.hpp"
 #include "ekfslam/pipeline/map_features.hpp"
 #include "ekfslam/pipeline/odometry_check.hpp"
+#include "ekfslam/pipeline/shared_odometry.hpp"
 #include "ekfslam/pipeline/world_pose_covariance.hpp"
 
 namespace ekfslam::pipeline {
@@ -73,6 +74,10 @@ struct EkfSlamConfig {
   /// spurious information; the world pose and its covariance come from the state's origin
   /// block (filter/ekf_state.hpp).
   FilterFrame frame = FilterFrame::robocentric;
+  /// [extension] The information the prediction shares with the map (shared_odometry.hpp):
+  /// ignore keeps SPEC §4.B's Q = VRO's covariance; inflate scales it by n / max(n − m, 3),
+  /// m of VRO's n inliers being keypoints of frame k−1 the map used.
+  SharedOdometry shared_odometry = SharedOdometry::ignore;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
@@ -120,15 +125,19 @@ class EkfSlamEstimator : public Estimator {
   // Robocentric: the filter's frame moves to the current camera (filter::reanchor).
   void move_frame_to_camera();
   // SPEC §3, §5: a new filter process at T_world_cam with pose covariance P_pose, its map
-  // initialized from `features` (the keypoints listed in `candidates`).
-  void start_process(const core::Pose& T_world_cam, const Mat7& P_pose,
-                     const frontend::FrameFeatures& features,
-                     const std::vector<std::size_t>& candidates,
-                     const camera::PinholeCamera& camera, FilterDiagnostics& diag);
-  // SPEC §6: up to the target map size from `candidates`, by the centre-weighted roulette.
-  void initialize_features(const frontend::FrameFeatures& features,
-                           const std::vector<std::size_t>& candidates,
-                           const camera::PinholeCamera& camera, FilterDiagnostics& diag);
+  // initialized from `features` (the keypoints listed in `candidates`); returns the
+  // keypoints the new features were made from.
+  [[nodiscard]] std::vector<std::size_t> start_process(const core::Pose& T_world_cam,
+                                                       const Mat7& P_pose,
+                                                       const frontend::FrameFeatures& features,
+                                                       const std::vector<std::size_t>& candidates,
+                                                       const camera::PinholeCamera& camera,
+                                                       FilterDiagnostics& diag);
+  // SPEC §6: up to the target map size from `candidates`, by the centre-weighted roulette;
+  // returns the keypoints (indices into `features`) the new features were made from.
+  [[nodiscard]] std::vector<std::size_t> initialize_features(
+      const frontend::FrameFeatures& features, const std::vector<std::size_t>& candidates,
+      const camera::PinholeCamera& camera, FilterDiagnostics& diag);
   // SPEC §6: obsolete features out.
   void remove_obsolete_features(FilterDiagnostics& diag);
   // SPEC §4.A–F and §6 once VRO has run on the step's features.
@@ -214,6 +223,10 @@ class EkfSlamEstimator : public Estimator {
   /// state's origin is relative to it).
   core::Pose T_world_start_;
   frontend::Descriptors map_descriptors_;  ///< row i describes state_.features[i]
+  /// The keypoints of the current frame / of VRO's reference frame that the map used (an
+  /// inlier's observation or a new feature's point): SharedOdometry::inflate's m.
+  std::vector<bool> current_in_map_;
+  std::vector<bool> reference_in_map_;
   /// The current process's anchor (reset: x̂_{k−1|k−1}) and the world covariance of the last
   /// reported pose: StepResult::pose_covariance carries the drift before the last reset.
   WorldPoseCovariance world_covariance_;

@@ -65,6 +65,9 @@ struct FilterDiagnostics {
   /// σ [px] of R at this step: the configured one, or the online estimate
   /// (filter/pixel_noise_estimator.hpp).
   double pixel_sigma_px = 0.0;
+  /// The factor on VRO's covariance in the prediction (EkfSlamConfig::shared_odometry; 1
+  /// when ignored).
+  double odometry_inflation = 1.0;
   std::size_t range_updates = 0;   ///< inliers whose range updated the filter (observe_range)
   std::size_t range_rejected = 0;  ///< inliers whose range failed its gate (observe_range)
   double range_nis_sum = 0.0;      ///< Σ ν²/S of the ranges used (observe_range)
