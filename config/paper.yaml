@@ -17,3 +17,4 @@ ekf:
   frame: world             # SPEC §3's world-frame state, not re-anchored
   estimate_pixel_sigma: false  # R with σ = 1 px (default: σ measured online from VRO)
   shared_odometry: ignore      # Q = VRO's covariance as it is (SPEC §4.B)
+  map_descriptor: first        # a feature keeps the descriptor of its initialization (SPEC §4.B)

@@ -109,6 +109,10 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
             pipeline::SharedOdometry::inflate);
   EXPECT_NE(error_of("ekf:\n  shared_odometry: twice\n").find("ekf.shared_odometry"),
             std::string::npos);
+  EXPECT_EQ(parse_config("ekf:\n  map_descriptor: latest\n", "d.yaml").method.ekf.map_descriptor,
+            pipeline::MapDescriptor::latest);
+  EXPECT_NE(error_of("ekf:\n  map_descriptor: newest\n").find("ekf.map_descriptor"),
+            std::string::npos);
   EXPECT_NE(error_of("ekf:\n  range_gate_probability: 1.5\n").find("ekf.range_gate_probability"),
             std::string::npos);
 }

@@ -41,6 +41,7 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_FALSE(ekf.observe_range);
   EXPECT_EQ(ekf.frame, pipeline::FilterFrame::world);
   EXPECT_EQ(ekf.shared_odometry, pipeline::SharedOdometry::ignore);
+  EXPECT_EQ(ekf.map_descriptor, pipeline::MapDescriptor::first);
   EXPECT_EQ(defaults.method.ekf.frame, pipeline::FilterFrame::robocentric);
   EXPECT_FALSE(ekf.keypoint_noise.enabled);
   EXPECT_TRUE(defaults.method.ekf.keypoint_noise.enabled);

@@ -130,6 +130,9 @@ void visit_fields(Visitor& v, Config& c) {
     v.choice("shared_odometry", e.shared_odometry,
              ChoiceNames<pipeline::SharedOdometry>{{"ignore", pipeline::SharedOdometry::ignore},
                                                    {"inflate", pipeline::SharedOdometry::inflate}});
+    v.choice("map_descriptor", e.map_descriptor,
+             ChoiceNames<pipeline::MapDescriptor>{{"first", pipeline::MapDescriptor::first},
+                                                  {"latest", pipeline::MapDescriptor::latest}});
   });
 
   filter::ConsistencyConfig& t = e.consistency;

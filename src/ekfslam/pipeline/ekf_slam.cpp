@@ -166,6 +166,10 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
       add_new_features(camera, vro, icm, diag);  // SPEC §6
     }
   }
+  if (config_.map_descriptor == MapDescriptor::latest) {
+    map_descriptors_ = with_latest_descriptors(
+        map_descriptors_, vro_.current_features().descriptors, icm.matches, inliers);
+  }
   mark_observed_keypoints(icm, inliers, current_in_map_);
   // (A reset's rerun marked frame k−1's keypoints in reference_in_map_ for its prediction.)
   if (vro_.current_becomes_reference()) {

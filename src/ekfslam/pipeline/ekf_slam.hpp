@@ -20,6 +20,7 @@
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
 #include "ekfslam/pipeline/filter_process.hpp"
+#include "ekfslam/pipeline/map_descriptor.hpp"
 #include "ekfslam/pipeline/map_features.hpp"
 #include "ekfslam/pipeline/odometry_check.hpp"
 #include "ekfslam/pipeline/shared_odometry.hpp"
@@ -78,6 +79,10 @@ struct EkfSlamConfig {
   /// ignore keeps SPEC §4.B's Q = VRO's covariance; inflate scales it by n / max(n − m, 3),
   /// m of VRO's n inliers being keypoints of frame k−1 the map used.
   SharedOdometry shared_odometry = SharedOdometry::ignore;
+  /// [extension] The descriptor a map feature is searched by (map_descriptor.hpp): first
+  /// keeps SPEC §4.B's descriptor from the feature's initialization; latest takes the
+  /// descriptor of its last inlier observation, so the stored appearance follows the track.
+  MapDescriptor map_descriptor = MapDescriptor::first;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
