@@ -1,76 +1,23 @@
-// Loop closure over submaps (loop/loop_closure.hpp) on synthetic filter processes with known
-// truth: the covariance algebra against numerical Jacobians, a closed loop found and its
-// drift removed, and two identical rooms that must not be taken for one.
+// Loop closure over keyframes (loop/loop_closure.hpp) on synthetic keyframes with known
+// truth: a closed loop found and its drift removed, two identical rooms that must not be
+// taken for one, and the correction's covariance against its Jacobian.
 
 #include "ekfslam/loop/loop_closure.hpp"
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <numbers>
 
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/pose_error.hpp"
 #include "ekfslam/loop/loop_closing_estimator.hpp"
-#include "loop/submap_scenes.hpp"
+#include "loop/keyframe_scenes.hpp"
 #include "support/numerical_jacobian.hpp"
 #include "support/random_pose.hpp"
 
 namespace ekfslam::loop {
 namespace {
-
-/// T ⊕ δ in the minimal coordinates: (t + δt, q ⊗ exp(δθ)).
-core::Pose perturb(const core::Pose& T, const Eigen::VectorXd& d) {
-  return {T.t + d.head<3>(),
-          core::quat_multiply(T.q, core::quat_from_rotation_vector(d.tail<3>()))};
-}
-
-TEST(LoopClosure, CompoundCovarianceIsTheCompositionsJacobian) {
-  core::RandomSource rng(41);
-  for (int trial = 0; trial < 5; ++trial) {
-    const core::Pose T_ab = test::random_pose(rng, 2.0, 1.0);
-    const core::Pose T_bc = test::random_pose(rng, 2.0, 1.0);
-    const core::Pose T_ac = core::compose(T_ab, T_bc);
-    const auto f = [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
-      const core::Pose T = core::compose(perturb(T_ab, d.head<6>()), perturb(T_bc, d.tail<6>()));
-      return core::minimal_pose_error(T_ac, T);
-    };
-    const Eigen::MatrixXd J = test::numerical_jacobian(f, Eigen::VectorXd::Zero(12));
-    Mat6 A, B;
-    for (int r = 0; r < 6; ++r) {
-      for (int c = 0; c < 6; ++c) {
-        A(r, c) = rng.normal(0.0, 0.1);
-        B(r, c) = rng.normal(0.0, 0.1);
-      }
-    }
-    const Mat6 C_ab = A * A.transpose();
-    const Mat6 C_bc = B * B.transpose();
-    const Mat6 expected = J.leftCols<6>() * C_ab * J.leftCols<6>().transpose() +
-                          J.rightCols<6>() * C_bc * J.rightCols<6>().transpose();
-    EXPECT_LT((compound_covariance(T_ab, C_ab, T_bc, C_bc) - expected).norm(),
-              1e-6 * expected.norm())
-        << "trial " << trial;
-  }
-}
-
-TEST(LoopClosure, RelativePoseCovarianceIsTheRelativePosesJacobian) {
-  core::RandomSource rng(43);
-  for (int trial = 0; trial < 5; ++trial) {
-    const core::Pose T_wa = test::random_pose(rng, 2.0, 1.0);
-    const core::Pose T_wc = test::random_pose(rng, 2.0, 1.0);
-    const core::Pose T_ac = core::compose(core::inverse(T_wa), T_wc);
-    const auto f = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
-      const core::Pose T{x.head<3>(), Quat(x.tail<4>())};
-      return core::minimal_pose_error(T_ac, core::compose(core::inverse(T_wa), T));
-    };
-    Eigen::VectorXd x(7);
-    x << T_wc.t, T_wc.q;
-    const Eigen::MatrixXd J = test::numerical_jacobian(f, x);
-    const Mat7 P = test::random_pose_covariance(rng);
-    const Mat6 expected = J * P * J.transpose();
-    EXPECT_LT((relative_pose_covariance(T_wa, T_wc, P) - expected).norm(), 1e-6 * expected.norm())
-        << "trial " << trial;
-  }
-}
 
 TEST(LoopClosure, CorrectedPoseCovarianceIsTheCorrectionsJacobian) {
   core::RandomSource rng(47);
@@ -105,11 +52,10 @@ struct LoopRun {
   std::vector<LoopCandidate> candidates;
 };
 
-LoopRun run_processes(const test::ProcessSequence& s, const LoopClosureConfig& config = {}) {
+LoopRun run_keyframes(const test::KeyframeSequence& s, const LoopClosureConfig& config = {}) {
   LoopRun run{LoopClosure(config, 1), {}};
-  run.loop.start(s.online_anchors.front());
-  for (std::size_t i = 0; i < s.ended.size(); ++i) {
-    const auto found = run.loop.close_submap(s.ended[i], {}, s.online_anchors[i + 1]);
+  for (const Keyframe& kf : s.keyframes) {
+    const auto found = run.loop.add_keyframe(kf, s.link_covariance);
     run.candidates.insert(run.candidates.end(), found.begin(), found.end());
   }
   return run;
@@ -128,19 +74,24 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
     core::RandomSource rng(seed);
     const test::Landmarks landmarks =
         test::random_landmarks(600, Vec3(-7, -1, -7), Vec3(7, 1, 7), rng);
-    const test::ProcessSequence s =
-        test::process_sequence(circle_anchors(16, 5.0), landmarks, 0.05, 0.02, 3.0, rng);
-    LoopRun run = run_processes(s);
-    ASSERT_EQ(run.loop.graph().node_count(), s.true_anchors.size());
+    const test::KeyframeSequence s =
+        test::keyframe_sequence(circle_anchors(16, 5.0), landmarks, 0.05, 0.02, 3.0, rng);
+    LoopRun run = run_keyframes(s);
+    ASSERT_EQ(run.loop.graph().node_count(), s.true_poses.size());
+    ASSERT_EQ(run.loop.keyframes().size(), s.true_poses.size());
     EXPECT_GT(run.loop.accepted_loops(), 0u) << "seed " << seed;
     bool closes_the_circle = false;
+    std::map<std::size_t, std::size_t> per_keyframe;
     for (const LoopCandidate& c : run.candidates) {
-      if (!c.accepted) {
+      EXPECT_LE(++per_keyframe[c.later], LoopClosureConfig{}.max_candidates);
+      EXPECT_GE(c.later, c.earlier + LoopClosureConfig{}.min_keyframe_separation);
+      EXPECT_EQ(c.earlier_step, c.earlier);  // keyframe i is step i here
+      if (!c.accepted()) {
         continue;
       }
       // No accepted loop that the truth contradicts.
       const core::Pose truth =
-          core::compose(core::inverse(s.true_anchors[c.earlier]), s.true_anchors[c.later]);
+          core::compose(core::inverse(s.true_poses[c.earlier]), s.true_poses[c.later]);
       EXPECT_LT((c.T_earlier_later.t - truth.t).norm(), 0.05) << c.earlier << "-" << c.later;
       closes_the_circle = closes_the_circle || (c.later >= 14 && c.earlier <= 1);
       EXPECT_LT(c.nis, core::chi_square_quantile(0.999, 6.0));
@@ -151,23 +102,26 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
     for (std::size_t i = 0; i < run.loop.graph().node_count(); ++i) {
       optimized.push_back(run.loop.graph().pose(i));
     }
-    const double online = anchor_rmse(s.online_anchors, s.true_anchors);
-    const double after = anchor_rmse(optimized, s.true_anchors);
-    // One loop: the submap that closed it lands on its true place (the gap closes), and the
-    // error along the loop becomes that of a bridge — lower, not a third (the targets of
-    // docs/loop_closure.md need more loops than one).
-    EXPECT_LT(after, online) << "seed " << seed << ": " << online << " -> " << after;
-    EXPECT_LT((optimized[15].t - s.true_anchors[15].t).norm(), 0.05) << "seed " << seed;
-    EXPECT_GT((s.online_anchors[15].t - s.true_anchors[15].t).norm(), 0.15) << "seed " << seed;
-    // The running process is corrected through its anchor.
-    const core::Pose corrected = core::compose(run.loop.correction(), s.online_anchors.back());
+    std::vector<core::Pose> online;
+    for (const Keyframe& kf : s.keyframes) {
+      online.push_back(kf.T_world_cam);
+    }
+    const double before = anchor_rmse(online, s.true_poses);
+    const double after = anchor_rmse(optimized, s.true_poses);
+    // The keyframes that closed the loop land on their true places (the gap closes), and
+    // the error along the loop drops.
+    EXPECT_LT(after, before) << "seed " << seed << ": " << before << " -> " << after;
+    EXPECT_LT((optimized[15].t - s.true_poses[15].t).norm(), 0.05) << "seed " << seed;
+    EXPECT_GT((online[15].t - s.true_poses[15].t).norm(), 0.15) << "seed " << seed;
+    // The online pose is corrected through the latest keyframe.
+    const core::Pose corrected = core::compose(run.loop.correction(), online.back());
     EXPECT_LT((corrected.t - optimized.back().t).norm(), 1e-9);
   }
 }
 
 TEST(LoopClosure, TwoIdenticalRoomsAreNotTakenForOne) {
   // Room B is room A moved 10 m along x, landmark for landmark, descriptor for descriptor;
-  // the robot walks through A, then B. The submaps in B look exactly like those in A.
+  // the robot walks through A, then B. The keyframes in B look exactly like those in A.
   // With the reachability gate off (view radius 100 m) the pairs across the rooms are
   // matched and verified by RANSAC, and the NIS against the graph's prediction rejects them.
   for (const double view_radius_m : {1.5, 100.0}) {
@@ -184,23 +138,24 @@ TEST(LoopClosure, TwoIdenticalRoomsAreNotTakenForOne) {
         for (int i = 0; i <= 14; ++i) {
           anchors.push_back({Vec3(-1.0 + static_cast<double>(i), 0.0, 0.0), core::quat_identity()});
         }
-        const test::ProcessSequence s =
-            test::process_sequence(anchors, room, sigma_t, 0.01, 3.0, rng);
+        const test::KeyframeSequence s =
+            test::keyframe_sequence(anchors, room, sigma_t, 0.01, 3.0, rng);
         LoopClosureConfig config;
         config.view_radius_m = view_radius_m;
-        const LoopRun run = run_processes(s, config);
+        config.min_keyframe_separation = 2;
+        config.max_candidates = 100;  // every reachable pair: the gate, not the cap, decides
+        const LoopRun run = run_keyframes(s, config);
         std::size_t rejected_across = 0;
         for (const LoopCandidate& c : run.candidates) {
-          const double true_offset =
-              (s.true_anchors[c.later].t - s.true_anchors[c.earlier].t).norm();
-          if (c.accepted) {
+          const double true_offset = (s.true_poses[c.later].t - s.true_poses[c.earlier].t).norm();
+          if (c.accepted()) {
             const core::Pose truth =
-                core::compose(core::inverse(s.true_anchors[c.earlier]), s.true_anchors[c.later]);
+                core::compose(core::inverse(s.true_poses[c.earlier]), s.true_poses[c.later]);
             EXPECT_LT((c.T_earlier_later.t - truth.t).norm(), 0.1)
                 << "false loop " << c.earlier << "-" << c.later << " (true offset " << true_offset
                 << " m), sigma_t " << sigma_t << ", seed " << seed;
           }
-          rejected_across += (true_offset > 6.0 && c.reason == "nis") ? 1 : 0;
+          rejected_across += (true_offset > 6.0 && c.outcome == CandidateOutcome::nis) ? 1 : 0;
         }
         if (view_radius_m > 10.0) {
           EXPECT_GT(rejected_across, 0u) << "sigma_t " << sigma_t << ", seed " << seed;

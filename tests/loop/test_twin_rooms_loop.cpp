@@ -1,8 +1,9 @@
 // ekf-fr-lc (loop/loop_closing_estimator.hpp) through two identical rooms (sim/twin_rooms.hpp):
 // the camera drives through room A and then into room B, which looks exactly like A (same
 // relief, boxes, walls and textures, 3 m further on) and never returns to A. Every pair of a
-// submap in B and its twin in A is a false loop waiting to be taken. Checked against the ground
-// truth: no accepted loop contradicts the true relative pose of its two anchors (0.3 m / 10°),
+// keyframe in B and its twin in A is a false loop waiting to be taken. Checked against the
+// ground truth: no accepted loop contradicts the true relative pose of its two keyframes
+// (0.3 m / 10°),
 // and the optimized trajectory is no worse than ekf-fr's. The scene does tempt the detector:
 // pairs across the rooms pass the reachability gate, are matched and verified by RANSAC, and
 // only the NIS against the graph's prediction rejects them (with that gate off they are
@@ -47,17 +48,14 @@ struct TwinRoomsRun {
   io::Trajectory ekf_fr;  ///< ekf-fr's poses, the online poses of ekf-fr-lc's filter
   io::Trajectory lc_online;
   io::Trajectory lc_optimized;
-  std::vector<Submap> submaps;
-  std::vector<LoopCandidate> candidates;
+  std::size_t keyframes = 0;
+  std::size_t processes = 0;
+  std::vector<LoopCandidate> candidates;  ///< with the steps of their two keyframes
   std::size_t accepted = 0;
-  /// anchor_step[i]: the step whose pose submap i's anchor is (x̂_{k−1|k−1} of the reset that
-  /// started it, or the step itself after a restart), found by its online pose.
-  std::vector<std::size_t> anchor_step;
-  double worst_anchor_match_m = 0.0;
 };
 
 TwinRoomsRun run_twin_rooms(const pipeline::EkfSlamConfig& ekf, std::uint64_t seed) {
-  TwinRoomsRun run{sim::build_twin_rooms(), {}, {}, {}, {}, {}, 0, {}, 0.0};
+  TwinRoomsRun run{sim::build_twin_rooms(), {}, {}, {}, 0, 0, {}, 0};
   const sim::TofCamera camera{sim::TofCameraConfig{}};
   const pipeline::MethodConfig config;  // the defaults `ekfslam run` uses
   const core::Pose T0 = run.rooms.trajectory.front().T_world_cam;
@@ -83,23 +81,10 @@ TwinRoomsRun run_twin_rooms(const pipeline::EkfSlamConfig& ekf, std::uint64_t se
       run.ekf_fr.push_back({frame.timestamp, ekf_fr.process(frame).T_world_cam});
     }
   }
-  run.submaps = lc.loop_closure().submaps();
+  run.keyframes = lc.loop_closure().keyframes().size();
+  run.processes = lc.ended_processes() + 1;
   run.candidates = lc.candidates();
   run.accepted = lc.loop_closure().accepted_loops();
-  for (const Submap& s : run.submaps) {
-    const std::size_t first = s.keyframes.empty() ? 0 : s.keyframes.front().step;
-    std::size_t best = first;
-    double best_m = std::numeric_limits<double>::infinity();
-    for (std::size_t j = first > 0 ? first - 1 : 0; j <= first; ++j) {
-      const double d = (run.ekf_fr[j].T_world_cam.t - s.T_world_anchor.t).norm();
-      if (d < best_m) {
-        best_m = d;
-        best = j;
-      }
-    }
-    run.anchor_step.push_back(best);
-    run.worst_anchor_match_m = std::max(run.worst_anchor_match_m, best_m);
-  }
   return run;
 }
 
@@ -114,20 +99,20 @@ struct TruthCheck {
 /// against ekf-fr's (EXPECTs), and a summary on stdout (docs/loop_closure.md quotes it).
 TruthCheck check_against_truth(const TwinRoomsRun& run, const std::string& label) {
   const io::Trajectory& truth = run.rooms.trajectory;
-  // Each anchor is one step's online pose (to a few cm for an odometry reset).
-  EXPECT_LT(run.worst_anchor_match_m, 0.05) << label;
   TruthCheck check;
   std::map<std::string, std::size_t> reasons, across_reasons;
   for (const LoopCandidate& c : run.candidates) {
-    const core::Pose& T_e = truth[run.anchor_step[c.earlier]].T_world_cam;
-    const core::Pose& T_l = truth[run.anchor_step[c.later]].T_world_cam;
+    const core::Pose& T_e = truth[c.earlier_step].T_world_cam;
+    const core::Pose& T_l = truth[c.later_step].T_world_cam;
     const bool across = run.rooms.room_of(T_e) == 0 && run.rooms.room_of(T_l) == 1;
-    ++reasons[c.reason];
-    across_reasons[c.reason] += across ? 1 : 0;
+    const std::string reason = to_string(c.outcome);
+    ++reasons[reason];
+    across_reasons[reason] += across ? 1 : 0;
     // RANSAC verified a rigid transform (only the NIS gate comes after it).
-    const bool verified = c.reason == "accepted" || c.reason == "nis";
+    const bool verified =
+        c.outcome == CandidateOutcome::accepted || c.outcome == CandidateOutcome::nis;
     check.across_verified += across && verified ? 1 : 0;
-    if (!c.accepted) {
+    if (!c.accepted()) {
       continue;
     }
     ++check.accepted;
@@ -137,10 +122,9 @@ TruthCheck check_against_truth(const TwinRoomsRun& run, const std::string& label
     check.worst_m = std::max(check.worst_m, error_m);
     check.worst_deg = std::max(check.worst_deg, error_deg);
     EXPECT_TRUE(error_m < kFalseLoopM && error_deg < kFalseLoopDeg)
-        << label << ": false loop " << c.earlier << "-" << c.later << " (anchors at steps "
-        << run.anchor_step[c.earlier] << ", " << run.anchor_step[c.later]
-        << (across ? ", across the rooms" : "") << "): " << error_m << " m, " << error_deg
-        << " deg from the truth, NIS " << c.nis;
+        << label << ": false loop " << c.earlier << "-" << c.later << " (keyframes at steps "
+        << c.earlier_step << ", " << c.later_step << (across ? ", across the rooms" : "")
+        << "): " << error_m << " m, " << error_deg << " deg from the truth, NIS " << c.nis;
   }
   const double ate_fr = eval::evaluate_trajectory(truth, run.ekf_fr).ate_rmse_m;
   const double ate_online = eval::evaluate_trajectory(truth, run.lc_online).ate_rmse_m;
@@ -148,18 +132,19 @@ TruthCheck check_against_truth(const TwinRoomsRun& run, const std::string& label
   EXPECT_LE(ate_online, ate_fr + kAteSlackM) << label;
   EXPECT_LE(ate_optimized, ate_fr + kAteSlackM) << label;
 
-  std::printf("twin rooms, %s: %zu frames, %zu submaps, %zu candidates, %zu accepted\n",
-              label.c_str(), truth.size(), run.submaps.size(), run.candidates.size(),
-              check.accepted);
+  std::printf(
+      "twin rooms, %s: %zu frames, %zu processes, %zu keyframes, %zu candidates, %zu accepted\n",
+      label.c_str(), truth.size(), run.processes, run.keyframes, run.candidates.size(),
+      check.accepted);
   for (const auto& [reason, n] : reasons) {
     std::printf("  %-16s %3zu (across the rooms %zu)\n", reason.c_str(), n, across_reasons[reason]);
   }
   for (const LoopCandidate& c : run.candidates) {
-    if (c.reason == "accepted" || c.reason == "nis") {
+    if (c.outcome == CandidateOutcome::accepted || c.outcome == CandidateOutcome::nis) {
       std::printf(
           "  %2zu-%2zu (steps %3zu-%3zu) reach d2 %.2f, %2zu matches, %2zu inliers, NIS %.1f: %s\n",
-          c.earlier, c.later, run.anchor_step[c.earlier], run.anchor_step[c.later], c.reach_d2,
-          c.matches, c.inliers, c.nis, c.reason.c_str());
+          c.earlier, c.later, c.earlier_step, c.later_step, c.reach_d2, c.matches, c.inliers, c.nis,
+          to_string(c.outcome));
     }
   }
   std::printf("  worst accepted loop vs truth %.3f m, %.2f deg\n", check.worst_m, check.worst_deg);
@@ -170,26 +155,28 @@ TruthCheck check_against_truth(const TwinRoomsRun& run, const std::string& label
 
 TEST(TwinRoomsLoop, EveryPairAcrossTheRoomsIsRejectedAndNoAcceptedLoopIsFalse) {
   // The paper's fixed 1 px keypoint σ (config/paper.yaml's ekf.estimate_pixel_sigma: false):
-  // ekf-fr resets every few frames, 25 submaps in the 171 frames, the regime in which
-  // ekf-fr-lc has submaps to close.
+  // ekf-fr resets every few frames (25 processes in the 171 frames), so most odometry edges
+  // between keyframes cross a reset.
   pipeline::EkfSlamConfig ekf;
   ekf.keypoint_noise.enabled = false;
   for (const std::uint64_t seed : {0u, 1u}) {
     const std::string label = "fixed 1 px sigma, seed " + std::to_string(seed);
     const TwinRoomsRun run = run_twin_rooms(ekf, seed);
-    ASSERT_GT(run.submaps.size(), 10u) << label;
+    ASSERT_GT(run.keyframes, 10u) << label;
     const TruthCheck check = check_against_truth(run, label);
-    // The scene tempts the detector: submaps in B are matched to their twins in A and
-    // RANSAC verifies a transform (13 and 16 pairs on seeds 0 and 1); the gates must stop them.
+    // The scene tempts the detector: keyframes in B are matched to their twins in A and
+    // RANSAC verifies a transform; the gates must stop them.
     EXPECT_GT(check.across_verified, 0u) << label << ": the scene did not tempt the detector";
   }
 }
 
 TEST(TwinRoomsLoop, WithTheDefaultsNoFalseLoopEither) {
-  // The measured keypoint σ (the default): ekf-fr resets once in the 171 frames, so there is
-  // one submap and no candidate; the check holds trivially, and says so when that changes.
+  // The measured keypoint σ (the default): ekf-fr resets about once in the 171 frames, one
+  // long process; keyframes still give the detector pairs across the rooms.
   const TwinRoomsRun run = run_twin_rooms(pipeline::EkfSlamConfig{}, 0);
-  check_against_truth(run, "defaults, seed 0");
+  ASSERT_GT(run.keyframes, 10u);
+  const TruthCheck check = check_against_truth(run, "defaults, seed 0");
+  EXPECT_GT(check.across_verified, 0u) << "the scene did not tempt the detector";
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/loop/process_link.hpp"
 
 namespace ekfslam::loop {
 
@@ -25,38 +26,115 @@ LoopClosingEstimator::LoopClosingEstimator(const frontend::VroConfig& vro,
     // The filter draws from `seed` as ekf-fr does (same trajectory before any loop); the
     // loop closure's RANSAC and bootstrap from a stream of its own.
     : filter_(vro, ekf, T_world_cam0, seed, /*with_reset=*/true),
+      extractor_(vro.features),
       loop_(loop, core::splitmix64(seed ^ 0x6c6f6f70ULL)) {
-  loop_.start(T_world_cam0);
-  filter_.set_process_observer([this](const pipeline::FilterProcess& ended) { ended_ = ended; });
+  filter_.set_process_observer([this](const pipeline::FilterProcess& ended) {
+    ended_.push_back({ended.T_world_anchor, ended.T_world_cam, ended.pose_covariance});
+  });
 }
 
 pipeline::StepResult LoopClosingEstimator::process(const io::Frame& frame) {
   filter_.set_record_features(records_features());
-  return after_filter_step(filter_.process(frame));
+  // What EkfSlamEstimator::process does (VisualRangeOdometry::process: extract, then
+  // process_features), with the features kept for a keyframe.
+  const auto t0 = core::now();
+  frontend::FrameFeatures features = extractor_.extract(frame);
+  const double features_ms = core::ms_since(t0);
+  frontend::FrameFeatures kept = features;
+  pipeline::StepResult step =
+      filter_.process_features(frame.timestamp, std::move(features), frame.camera);
+  for (auto& [stage, ms] : step.ms_per_stage) {
+    if (stage == "features") {
+      ms = features_ms;
+    }
+  }
+  return after_filter_step(std::move(step), kept);
 }
 
 pipeline::StepResult LoopClosingEstimator::process_features(double timestamp,
                                                             frontend::FrameFeatures features,
                                                             const camera::PinholeCamera& camera) {
-  return after_filter_step(filter_.process_features(timestamp, std::move(features), camera));
+  const frontend::FrameFeatures kept = features;
+  return after_filter_step(filter_.process_features(timestamp, std::move(features), camera), kept);
 }
 
-pipeline::StepResult LoopClosingEstimator::after_filter_step(pipeline::StepResult step) {
-  if (ended_) {
-    // A process ended in this step: its submap, the link, loop detection (and optimization).
-    const auto t0 = core::now();
-    const core::Pose T_world_next_anchor = filter_.current_process().T_world_anchor;
-    std::vector<LoopCandidate> found = loop_.close_submap(*ended_, keyframes_, T_world_next_anchor);
-    candidates_.insert(candidates_.end(), found.begin(), found.end());
-    keyframes_.clear();
-    ended_.reset();
-    loop_ms_ += core::ms_since(t0);
+void LoopClosingEstimator::link_ended_processes() {
+  for (std::size_t m = 0; m < ended_.size(); ++m) {
+    ++ended_processes_;
+    ++process_;
+    if (!T_world_last_keyframe_) {
+      continue;  // no keyframe yet: nothing to link
+    }
+    const EndedProcess& e = ended_[m];
+    const core::Pose T_world_next_anchor = m + 1 < ended_.size()
+                                               ? ended_[m + 1].T_world_anchor
+                                               : filter_.current_process().T_world_anchor;
+    const RelativePose link = make_link(
+        {e.T_world_anchor, e.T_world_cam, e.pose_covariance, {}, {}}, T_world_next_anchor);
+    RelativePose pending;
+    if (last_keyframe_to_anchor_) {
+      // An earlier reset since the keyframe: the whole link is the increment.
+      pending.T_a_b = core::compose(last_keyframe_to_anchor_->T_a_b, link.T_a_b);
+      pending.covariance =
+          compound_covariance(last_keyframe_to_anchor_->T_a_b, last_keyframe_to_anchor_->covariance,
+                              link.T_a_b, link.covariance);
+    } else {
+      // The keyframe is in the process that ended: its increment to the process's last pose.
+      pending.T_a_b = core::compose(core::inverse(T_anchor_last_keyframe_), link.T_a_b);
+      pending.covariance = covariance_between(T_anchor_last_keyframe_, C_anchor_last_keyframe_,
+                                              link.T_a_b, link.covariance);
+    }
+    last_keyframe_to_anchor_ = pending;
   }
-  const std::size_t node = loop_.graph().node_count() - 1;
-  const core::Pose T_world_anchor_online = filter_.current_process().T_world_anchor;
-  keyframes_.push_back({steps_.size(), step.timestamp, step.T_world_cam});
-  steps_.push_back({node, step.timestamp,
-                    core::compose(core::inverse(T_world_anchor_online), step.T_world_cam)});
+  ended_.clear();
+}
+
+void LoopClosingEstimator::add_keyframe(const pipeline::StepResult& step,
+                                        const frontend::FrameFeatures& features) {
+  const pipeline::FilterProcess running = filter_.current_process();
+  const core::Pose T_anchor_cam =
+      core::compose(core::inverse(running.T_world_anchor), step.T_world_cam);
+  const Mat6 C_anchor_cam = relative_pose_covariance(running.T_world_anchor, running.T_world_cam,
+                                                     running.pose_covariance);
+  Mat6 C_previous = Mat6::Identity();
+  if (T_world_last_keyframe_) {
+    C_previous =
+        last_keyframe_to_anchor_
+            ? compound_covariance(last_keyframe_to_anchor_->T_a_b,
+                                  last_keyframe_to_anchor_->covariance, T_anchor_cam, C_anchor_cam)
+            : covariance_between(T_anchor_last_keyframe_, C_anchor_last_keyframe_, T_anchor_cam,
+                                 C_anchor_cam);
+  }
+  Keyframe keyframe = make_keyframe(features, step.T_world_cam, loop_.config().keyframes);
+  keyframe.step = steps_.size();
+  keyframe.timestamp = step.timestamp;
+  keyframe.process = process_;
+  const std::vector<LoopCandidate> found = loop_.add_keyframe(std::move(keyframe), C_previous);
+  candidates_.insert(candidates_.end(), found.begin(), found.end());
+  T_world_last_keyframe_ = step.T_world_cam;
+  T_anchor_last_keyframe_ = T_anchor_cam;
+  C_anchor_last_keyframe_ = C_anchor_cam;
+  last_keyframe_to_anchor_.reset();
+}
+
+pipeline::StepResult LoopClosingEstimator::after_filter_step(
+    pipeline::StepResult step, const frontend::FrameFeatures& features) {
+  const auto t0 = core::now();
+  link_ended_processes();
+  const bool due =
+      !T_world_last_keyframe_ ||
+      moved_enough(*T_world_last_keyframe_, step.T_world_cam, loop_.config().keyframes);
+  if (due && features.keypoints.size() >= loop_.config().min_matches) {
+    add_keyframe(step, features);
+  }
+  loop_ms_ += core::ms_since(t0);
+  StepRecord record{std::nullopt, step.timestamp, step.T_world_cam};
+  if (!loop_.keyframes().empty()) {
+    record.node = loop_.keyframes().size() - 1;
+    record.T_node_cam =
+        core::compose(core::inverse(loop_.keyframes().back().T_world_cam), step.T_world_cam);
+  }
+  steps_.push_back(record);
   if (loop_.accepted_loops() == 0) {
     return step;  // no loop yet: the graph is the filter's chain, ekf-fr exactly
   }
@@ -86,7 +164,9 @@ io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
   io::Trajectory trajectory;
   trajectory.reserve(steps_.size());
   for (const StepRecord& s : steps_) {
-    trajectory.push_back({s.timestamp, core::compose(loop_.graph().pose(s.node), s.T_anchor_cam)});
+    const core::Pose T_world_cam =
+        s.node ? core::compose(loop_.graph().pose(*s.node), s.T_node_cam) : s.T_node_cam;
+    trajectory.push_back({s.timestamp, T_world_cam});
   }
   return trajectory;
 }

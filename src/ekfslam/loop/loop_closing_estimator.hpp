@@ -1,16 +1,19 @@
 #pragma once
-// `ekf-fr-lc`: ekf-fr with loop closure over its submaps (docs/loop_closure.md). The filter
-// runs unchanged; every process that ends at a reset becomes a submap of the pose graph
-// (loop_closure.hpp), and the reported pose is the filter's corrected through its anchor:
-// T_world_cam = correction ∘ T_world_cam_filter, correction = the running process's
-// optimized anchor ∘ its online anchor⁻¹ (identity until a loop is accepted).
-// optimized_trajectory() re-expresses every step in its process's optimized anchor.
+// `ekf-fr-lc`: ekf-fr with loop closure over keyframes (docs/loop_closure.md). The filter
+// runs unchanged; every KeyframeConfig::translation_m / rotation_rad of online motion the
+// step's keypoints become a keyframe, a node of the pose graph (loop_closure.hpp) linked to
+// the previous one by the filter process's covariance of the increment (process_link.hpp;
+// across a reset compounded with the reset's link). The reported pose is the filter's
+// corrected through the latest keyframe: T_world_cam = correction ∘ T_world_cam_filter,
+// correction = that keyframe's optimized pose ∘ its online pose⁻¹ (identity until a loop is
+// accepted). optimized_trajectory() re-expresses every step in its latest keyframe.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "ekfslam/frontend/feature_extractor.hpp"
 #include "ekfslam/io/trajectory.hpp"
 #include "ekfslam/loop/loop_closure.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
@@ -24,6 +27,9 @@ class LoopClosingEstimator : public pipeline::Estimator {
                        std::uint64_t seed);
 
   std::string name() const override { return "ekf-fr-lc"; }
+  /// The frame's features are extracted here (the extractor VRO would use, same
+  /// configuration, so the filter sees the same features) and handed to the filter's
+  /// process_features; a keyframe keeps a copy of the strongest of them.
   pipeline::StepResult process(const io::Frame& frame) override;
   /// The filter's map, corrected like the pose.
   std::vector<pipeline::MapFeature> map() const override;
@@ -32,25 +38,48 @@ class LoopClosingEstimator : public pipeline::Estimator {
   pipeline::StepResult process_features(double timestamp, frontend::FrameFeatures features,
                                         const camera::PinholeCamera& camera);
 
-  /// Every step so far, each in its process's anchor as the graph has it now.
+  /// Every step so far, each in its latest keyframe as the graph has it now.
   io::Trajectory optimized_trajectory() const;
   /// Every loop candidate examined so far (loops.jsonl).
   const std::vector<LoopCandidate>& candidates() const { return candidates_; }
   const LoopClosure& loop_closure() const { return loop_; }
-  /// Milliseconds spent in loop detection and optimization (not in the filter's step).
+  /// Milliseconds spent in keyframes, loop detection and optimization (not in the filter's
+  /// step).
   double loop_ms() const { return loop_ms_; }
+  /// Filter processes that ended (resets and restarts) so far.
+  std::size_t ended_processes() const { return ended_processes_; }
 
  private:
-  pipeline::StepResult after_filter_step(pipeline::StepResult step);
+  /// What the reset link needs of a process that ended (no map: it is not kept).
+  struct EndedProcess {
+    core::Pose T_world_anchor;
+    core::Pose T_world_cam;
+    Mat7 pose_covariance = Mat7::Zero();
+  };
+  pipeline::StepResult after_filter_step(pipeline::StepResult step,
+                                         const frontend::FrameFeatures& features);
+  /// The ended processes of this step into the pending edge (from the last keyframe to the
+  /// running process's anchor).
+  void link_ended_processes();
+  void add_keyframe(const pipeline::StepResult& step, const frontend::FrameFeatures& features);
 
   pipeline::EkfSlamEstimator filter_;
+  frontend::FeatureExtractor extractor_;
   LoopClosure loop_;
-  std::optional<pipeline::FilterProcess> ended_;  ///< set by the filter's hook in a step
-  std::vector<WorldKeyframe> keyframes_;          ///< of the running process (online poses)
+  std::vector<EndedProcess> ended_;  ///< set by the filter's hook in a step
+  std::size_t ended_processes_ = 0;
+  std::size_t process_ = 0;  ///< index of the running filter process
+  // The last keyframe: its pose relative to its process's anchor and that pose's covariance.
+  std::optional<core::Pose> T_world_last_keyframe_;  ///< online
+  core::Pose T_anchor_last_keyframe_;
+  Mat6 C_anchor_last_keyframe_ = Mat6::Zero();
+  /// Set when processes ended since the last keyframe: the last keyframe → the running
+  /// process's anchor, with its covariance.
+  std::optional<RelativePose> last_keyframe_to_anchor_;
   struct StepRecord {
-    std::size_t node = 0;  ///< its process's node in the graph
+    std::optional<std::size_t> node;  ///< its latest keyframe (none before the first)
     double timestamp = 0.0;
-    core::Pose T_anchor_cam;
+    core::Pose T_node_cam;  ///< online, relative to that keyframe (or the world before it)
   };
   std::vector<StepRecord> steps_;
   std::vector<LoopCandidate> candidates_;

@@ -1,11 +1,12 @@
 #pragma once
-// Loop closure over ekf-fr's submaps (docs/loop_closure.md). The pose graph's nodes are the
-// anchors of the filter processes (the running one last), its odometry edges the links of
-// the resets. When a process ends, its submap is compared with every earlier one that is
-// (1) reachable: the anchors' predicted offset within the chain's covariance (a χ²₃ gate,
-// widened by the distance from which a place can be seen), (2) alike: mutual nearest
-// descriptor matches of their features, and (3) verified: 3-D 3-point RANSAC
-// (frontend/rigid_ransac.hpp) on the matched points in the two anchor frames, with enough
+// Loop closure over keyframes (docs/loop_closure.md). The pose graph's nodes are the
+// keyframes, its odometry edges the online relative poses of consecutive keyframes with the
+// covariance of the increment (process_link.hpp). A new keyframe is compared with the
+// earlier ones at least min_keyframe_separation before it that are (1) reachable: the
+// predicted offset within the chain's covariance (a χ² gate, widened by the distance from
+// which a place can be seen), the max_candidates most reachable of them, (2) alike: mutual
+// nearest descriptor matches of their keypoints, and (3) verified: 3-D 3-point RANSAC
+// (frontend/rigid_ransac.hpp) on the matched points in the two camera frames, with enough
 // inliers and a loop constraint whose NIS against the graph's prediction passes χ²₆. An
 // accepted loop is a loop edge (robust loss), and the graph is optimized at once.
 
@@ -18,19 +19,23 @@
 #include "ekfslam/core/random.hpp"
 #include "ekfslam/frontend/feature_extractor.hpp"
 #include "ekfslam/frontend/rigid_ransac.hpp"
+#include "ekfslam/loop/keyframe.hpp"
 #include "ekfslam/loop/pose_graph.hpp"
-#include "ekfslam/loop/submap.hpp"
-#include "ekfslam/pipeline/filter_process.hpp"
+#include "ekfslam/loop/process_link.hpp"
 
 namespace ekfslam::loop {
 
 struct LoopClosureConfig {
   PoseGraphConfig graph;
-  /// Candidates end at least this many submaps before the new one (its neighbours share
-  /// its features through the link already).
-  std::size_t min_submap_separation = 2;
-  /// The reachability gate: χ²₃(reach_probability) on the anchors' predicted offset, its
-  /// covariance the chain's plus view_radius_m² I (a place is seen from metres away).
+  KeyframeConfig keyframes;
+  /// Candidates are at least this many keyframes before the new one: the nearer ones see
+  /// what the odometry between them already matched.
+  std::size_t min_keyframe_separation = 10;
+  /// Of the reachable earlier keyframes, the ones with the smallest d² tested (brute force
+  /// matching: the cost per keyframe is bounded).
+  std::size_t max_candidates = 5;
+  /// The reachability gate: χ²₃(reach_probability) on the predicted offset, its covariance
+  /// the chain's plus view_radius_m² I (a place is seen from metres away).
   double reach_probability = 0.999;
   double view_radius_m = 1.5;
   frontend::MatchConfig match;
@@ -44,67 +49,83 @@ struct LoopClosureConfig {
   double nis_probability = 0.999;
 };
 
+/// What became of a loop candidate.
+enum class CandidateOutcome {
+  accepted,
+  too_few_matches,
+  ransac,           ///< RANSAC found no transform
+  too_few_inliers,  ///< fewer than RansacConfig::min_inliers or min_inlier_ratio
+  no_covariance,    ///< the bootstrap failed
+  nis,              ///< the loop disagrees with the graph's prediction
+};
+/// "accepted", "too_few_matches", "ransac", "too_few_inliers", "no_covariance", "nis".
+const char* to_string(CandidateOutcome outcome);
+
 /// One candidate pair and what became of it (a line of loops.jsonl).
 struct LoopCandidate {
-  std::size_t earlier = 0;  ///< submap ids
+  std::size_t earlier = 0;  ///< keyframe ids (graph nodes)
   std::size_t later = 0;
+  std::size_t earlier_step = 0;  ///< their steps in the run
+  std::size_t later_step = 0;
   double reach_d2 = 0.0;
   std::size_t matches = 0;
   std::size_t inliers = 0;
   double inlier_rms_m = 0.0;
   double nis = 0.0;
-  bool accepted = false;
-  /// "accepted", or why not: "unreachable", "too_few_matches", "ransac", "too_few_inliers",
-  /// "no_covariance", "nis".
-  std::string reason;
-  core::Pose T_earlier_later;  ///< the verified relative pose of the anchors (when verified)
+  CandidateOutcome outcome = CandidateOutcome::too_few_matches;
+  core::Pose T_earlier_later;  ///< the verified relative pose of the cameras (when verified)
+  bool accepted() const { return outcome == CandidateOutcome::accepted; }
 };
 
 class LoopClosure {
  public:
   LoopClosure(const LoopClosureConfig& config, std::uint64_t seed);
 
-  /// The first process starts at `T_world_anchor` (node 0, fixed).
-  void start(const core::Pose& T_world_anchor);
+  /// Adds a keyframe (its id is set to its node) linked to the previous one by their online
+  /// relative pose with covariance `C_previous` over [δt (previous frame); δθ] (ignored for
+  /// the first keyframe: node 0, fixed; replaced by 1 m² / 1 rad² when not positive
+  /// definite), tests it against the earlier keyframes and optimizes the graph when a loop
+  /// is accepted. Returns every candidate examined (the max_candidates most reachable).
+  std::vector<LoopCandidate> add_keyframe(Keyframe keyframe, const Mat6& C_previous);
 
-  /// The running process ended (`ended`, its keyframes) and the next one starts at
-  /// `T_world_next_anchor`: the submap is stored, the next anchor added with the link, and
-  /// the submap is tested against the earlier ones. Returns every candidate examined.
-  std::vector<LoopCandidate> close_submap(const pipeline::FilterProcess& ended,
-                                          const std::vector<WorldKeyframe>& keyframes,
-                                          const core::Pose& T_world_next_anchor);
-
-  /// T_world_corrected = correction() ∘ T_world_online for the running process: its
-  /// anchor's optimized pose ∘ the inverse of its online pose.
+  /// T_world_corrected = correction() ∘ T_world_online after the last keyframe: its
+  /// optimized pose ∘ the inverse of its online pose (identity before any loop).
   core::Pose correction() const;
 
-  const std::vector<Submap>& submaps() const { return submaps_; }
-  /// Node i is the anchor of process i (submap i; the running one is the last node).
+  const LoopClosureConfig& config() const { return config_; }
+  const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+  /// Node i is keyframe i.
   const PoseGraph& graph() const { return graph_; }
   std::size_t accepted_loops() const { return accepted_; }
   const std::vector<PoseGraphSummary>& optimizations() const { return optimizations_; }
+  /// Bytes of the keyframes (Keyframe::memory_bytes, summed).
+  std::size_t keyframe_bytes() const { return keyframe_bytes_; }
+  /// Earlier keyframes that passed the reachability gate, over all keyframes (at most
+  /// max_candidates of each keyframe's were tested).
+  std::size_t reachable_pairs() const { return reachable_; }
 
  private:
-  LoopCandidate test_candidate(const Submap& earlier, const Submap& later);
-  /// The chain's covariance of T_earlier_later over the minimal coordinates, by
-  /// compounding the link covariances (conservative after loops: it ignores them).
-  Mat6 chain_covariance(std::size_t earlier, std::size_t later) const;
+  struct Reachable {
+    std::size_t earlier = 0;
+    double d2 = 0.0;
+    Mat6 C_chain;
+  };
+  /// The earlier keyframes that pass the reachability gate, most reachable first.
+  std::vector<Reachable> reachable_keyframes();
+  LoopCandidate test_candidate(const Reachable& r);
+  void optimize(std::size_t edges_before);
 
   LoopClosureConfig config_;
   core::RandomSource rng_;
   PoseGraph graph_;
-  std::vector<core::Pose> online_anchors_;  ///< node i's pose as ekf-fr estimated it
-  std::vector<Submap> submaps_;
-  std::vector<SubmapLink> links_;  ///< links_[i]: node i → node i + 1
+  std::vector<Keyframe> keyframes_;
+  std::vector<RelativePose> links_;  ///< links_[i]: keyframe i → i + 1 (online), covariance
   std::size_t accepted_ = 0;
   std::vector<PoseGraphSummary> optimizations_;
+  std::size_t keyframe_bytes_ = 0;
+  std::size_t reachable_ = 0;
   double reach_gate_ = 0.0;
   double nis_gate_ = 0.0;
 };
-
-/// First-order covariance of T_a_c = T_a_b ∘ T_b_c over the minimal coordinates
-/// [δt (frame a); δθ], from independent covariances of T_a_b and T_b_c.
-Mat6 compound_covariance(const core::Pose& T_a_b, const Mat6& C_ab, const core::Pose& T_b_c,
-                         const Mat6& C_bc);
 
 }  // namespace ekfslam::loop

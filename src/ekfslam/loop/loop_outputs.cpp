@@ -9,11 +9,19 @@
 namespace ekfslam::loop {
 
 nlohmann::json to_json(const LoopCandidate& c) {
-  nlohmann::json j = {
-      {"earlier", c.earlier}, {"later", c.later},       {"reach_d2", c.reach_d2},
-      {"matches", c.matches}, {"inliers", c.inliers},   {"inlier_rms_m", c.inlier_rms_m},
-      {"nis", c.nis},         {"accepted", c.accepted}, {"reason", c.reason}};
-  if (c.inliers > 0) {
+  nlohmann::json j = {{"earlier", c.earlier},
+                      {"later", c.later},
+                      {"earlier_step", c.earlier_step},
+                      {"later_step", c.later_step},
+                      {"reach_d2", c.reach_d2},
+                      {"matches", c.matches},
+                      {"inliers", c.inliers},
+                      {"inlier_rms_m", c.inlier_rms_m},
+                      {"nis", c.nis},
+                      {"accepted", c.accepted()},
+                      {"reason", to_string(c.outcome)}};
+  if (c.outcome == CandidateOutcome::accepted || c.outcome == CandidateOutcome::nis ||
+      c.outcome == CandidateOutcome::no_covariance) {
     const Quat& q = c.T_earlier_later.q;
     j["T_earlier_later"] = {c.T_earlier_later.t.x(),
                             c.T_earlier_later.t.y(),
@@ -42,8 +50,13 @@ nlohmann::json write_loop_outputs(const std::filesystem::path& dir,
   for (const PoseGraphSummary& s : loop.optimizations()) {
     optimize_ms += s.solve_ms;
   }
-  return {{"submaps", loop.submaps().size()},
+  const std::size_t keyframes = loop.keyframes().size();
+  return {{"keyframes", keyframes},
+          {"keyframe_bytes", loop.keyframe_bytes()},
+          {"bytes_per_keyframe", keyframes > 0 ? loop.keyframe_bytes() / keyframes : 0},
+          {"processes", estimator.ended_processes() + 1},
           {"nodes", loop.graph().node_count()},
+          {"reachable_pairs", loop.reachable_pairs()},
           {"candidates", estimator.candidates().size()},
           {"accepted_loops", loop.accepted_loops()},
           {"optimizations", loop.optimizations().size()},

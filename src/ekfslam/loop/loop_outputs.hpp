@@ -1,6 +1,6 @@
 #pragma once
 // The run files of ekf-fr-lc besides the common ones (docs/formats.md, docs/loop_closure.md):
-//   trajectory_optimized.txt  every step in its process's optimized anchor (TUM)
+//   trajectory_optimized.txt  every step in its latest keyframe, optimized (TUM)
 //   loops.jsonl               one line per loop candidate examined
 //   graph.g2o                 the pose graph after the last optimization (g2o_file.hpp)
 
@@ -14,7 +14,8 @@ namespace ekfslam::loop {
 nlohmann::json to_json(const LoopCandidate& candidate);
 
 /// Writes the three files into `dir`; returns the summary of the loop closure for
-/// summary.json (submaps, candidates, accepted loops, milliseconds).
+/// summary.json (keyframes and their bytes, candidates, accepted loops,
+/// milliseconds).
 nlohmann::json write_loop_outputs(const std::filesystem::path& dir,
                                   const LoopClosingEstimator& estimator);
 

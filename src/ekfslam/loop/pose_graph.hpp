@@ -1,10 +1,10 @@
 #pragma once
 // A pose graph (docs/loop_closure.md): nodes are poses T_world_node, edges relative-pose
 // measurements T_from_to with their 6×6 information in the minimal coordinates of
-// relative_pose_error.hpp. Odometry edges link consecutive submaps (the reset's relative
-// pose, SPEC §5); loop edges come from a verified loop and carry a robust loss, so that one
-// wrong loop cannot pull the whole graph. Optimized with Ceres: SE(3) poses on the manifold
-// R³ × S³ (EigenQuaternionManifold), the first node fixed (the gauge).
+// relative_pose_error.hpp. Odometry edges link consecutive keyframes (their online relative
+// pose, loop_closure.hpp); loop edges come from a verified loop and carry a robust loss, so that
+// one wrong loop cannot pull the whole graph. Optimized with Ceres: SE(3) poses on the manifold R³
+// × S³ (EigenQuaternionManifold), the first node fixed (the gauge).
 
 #include <cstddef>
 #include <vector>
