@@ -4,6 +4,6 @@ ekfslam_add_test(test_loop
   DEPS ekfslam::loop ekfslam::core Ceres::ceres)
 if(EKFSLAM_BUILD_SIM)
   ekfslam_add_test(test_loop_estimator
-    SOURCES test_loop_closing_estimator.cpp test_twin_rooms_loop.cpp
+    SOURCES test_loop_closing_estimator.cpp test_twin_rooms_loop.cpp test_simulated_loop.cpp
     DEPS ekfslam::loop ekfslam::sim ekfslam::eval)
 endif()

@@ -16,7 +16,7 @@ namespace ekfslam::loop {
 
 struct KeyframeConfig {
   /// A new keyframe when the camera has moved this far from the last one...
-  double translation_m = 0.25;
+  double translation_m = 0.1;
   /// ... or turned this much [rad] (10°: a quarter of the SR4000's 43° horizontal field).
   double rotation_rad = 0.1745;
   /// The keypoints kept, strongest detector response first (memory and matching time).

@@ -128,7 +128,7 @@ pipeline::StepResult LoopClosingEstimator::after_filter_step(
     add_keyframe(step, features);
   }
   loop_ms_ += core::ms_since(t0);
-  StepRecord record{std::nullopt, step.timestamp, step.T_world_cam};
+  StepRecord record{std::nullopt, step.timestamp, step.T_world_cam, step.T_world_cam};
   if (!loop_.keyframes().empty()) {
     record.node = loop_.keyframes().size() - 1;
     record.T_node_cam =
@@ -167,6 +167,15 @@ io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
     const core::Pose T_world_cam =
         s.node ? core::compose(loop_.graph().pose(*s.node), s.T_node_cam) : s.T_node_cam;
     trajectory.push_back({s.timestamp, T_world_cam});
+  }
+  return trajectory;
+}
+
+io::Trajectory LoopClosingEstimator::filter_trajectory() const {
+  io::Trajectory trajectory;
+  trajectory.reserve(steps_.size());
+  for (const StepRecord& s : steps_) {
+    trajectory.push_back({s.timestamp, s.T_world_cam});
   }
   return trajectory;
 }

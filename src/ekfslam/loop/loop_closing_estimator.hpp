@@ -40,6 +40,8 @@ class LoopClosingEstimator : public pipeline::Estimator {
 
   /// Every step so far, each in its latest keyframe as the graph has it now.
   io::Trajectory optimized_trajectory() const;
+  /// Every step so far as the filter estimated it, uncorrected: ekf-fr's trajectory.
+  io::Trajectory filter_trajectory() const;
   /// Every loop candidate examined so far (loops.jsonl).
   const std::vector<LoopCandidate>& candidates() const { return candidates_; }
   const LoopClosure& loop_closure() const { return loop_; }
@@ -79,7 +81,8 @@ class LoopClosingEstimator : public pipeline::Estimator {
   struct StepRecord {
     std::optional<std::size_t> node;  ///< its latest keyframe (none before the first)
     double timestamp = 0.0;
-    core::Pose T_node_cam;  ///< online, relative to that keyframe (or the world before it)
+    core::Pose T_node_cam;   ///< online, relative to that keyframe (or the world before it)
+    core::Pose T_world_cam;  ///< online
   };
   std::vector<StepRecord> steps_;
   std::vector<LoopCandidate> candidates_;

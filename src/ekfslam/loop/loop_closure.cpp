@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
 
@@ -50,6 +51,10 @@ LoopClosure::LoopClosure(const LoopClosureConfig& config, std::uint64_t seed)
   require_config(config_.nis_probability > 0.0 && config_.nis_probability < 1.0,
                  "loop.nis_probability", "in (0, 1)", config_.nis_probability);
   require_config(config_.view_radius_m >= 0.0, "loop.view_radius_m", ">= 0", config_.view_radius_m);
+  require_config(config_.chain_covariance_scale >= 1.0, "loop.chain_covariance_scale", ">= 1",
+                 config_.chain_covariance_scale);
+  require_config(config_.view_angle_rad > 0.0, "loop.view_angle_rad", "> 0",
+                 config_.view_angle_rad);
   require_config(config_.min_keyframe_separation >= 1, "loop.min_keyframe_separation", ">= 1",
                  static_cast<double>(config_.min_keyframe_separation));
   require_config(config_.min_inlier_ratio >= 0.0 && config_.min_inlier_ratio <= 1.0,
@@ -126,10 +131,13 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
       continue;
     }
     const core::Pose T_predicted = core::compose(core::inverse(graph_.pose(i)), T_world_j);
-    const Mat3 C_reach = C_i_j.topLeftCorner<3, 3>() + r2 * Mat3::Identity();
+    const Mat6 C_chain = config_.chain_covariance_scale * C_i_j;
+    const Mat3 C_reach = C_chain.topLeftCorner<3, 3>() + r2 * Mat3::Identity();
     const double d2 = mahalanobis2<3>(T_predicted.t, C_reach);
-    if (d2 < reach_gate_) {
-      reachable.push_back({i, d2, C_i_j});
+    const double angle = core::rotation_angle_between(core::quat_identity(), T_predicted.q);
+    const double sigma_rad = std::sqrt(std::max(0.0, C_chain.bottomRightCorner<3, 3>().trace()));
+    if (d2 < reach_gate_ && angle < config_.view_angle_rad + 3.0 * sigma_rad) {
+      reachable.push_back({i, d2, angle, C_chain});
     }
   }
   reachable_ += reachable.size();
@@ -137,10 +145,20 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
   std::sort(reachable.begin(), reachable.end(), [](const Reachable& a, const Reachable& b) {
     return a.d2 < b.d2 || (a.d2 == b.d2 && a.earlier < b.earlier);
   });
-  if (reachable.size() > config_.max_candidates) {
-    reachable.resize(config_.max_candidates);
+  std::vector<Reachable> chosen;
+  for (const Reachable& r : reachable) {
+    if (chosen.size() == config_.max_candidates) {
+      break;
+    }
+    const bool spaced = std::all_of(chosen.begin(), chosen.end(), [&](const Reachable& c) {
+      const std::size_t gap = c.earlier > r.earlier ? c.earlier - r.earlier : r.earlier - c.earlier;
+      return gap >= config_.candidate_spacing;
+    });
+    if (spaced) {
+      chosen.push_back(r);
+    }
   }
-  return reachable;
+  return chosen;
 }
 
 LoopCandidate LoopClosure::test_candidate(const Reachable& r) {
