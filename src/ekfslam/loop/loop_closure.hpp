@@ -49,7 +49,7 @@ struct LoopClosureConfig {
   std::size_t min_matches = 10;
   frontend::RansacConfig ransac{0.03, 0.01, 0.99, 1000, 10};
   /// Also at least this fraction of the matches.
-  double min_inlier_ratio = 0.4;
+  double min_inlier_ratio = 0.6;
   /// The loop constraint's covariance: the bootstrap of its inliers, floored.
   frontend::BootstrapConfig bootstrap{50, 0.01, 0.005};
   /// The NIS of the loop against the graph's prediction must be below χ²₆(nis_probability).
