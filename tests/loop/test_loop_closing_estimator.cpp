@@ -9,7 +9,10 @@
 
 #include <Eigen/Cholesky>
 
+#include <filesystem>
+
 #include "ekfslam/frontend/feature_extractor.hpp"
+#include "ekfslam/loop/loop_outputs.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
 #include "support/wall_dataset.hpp"
 
@@ -75,6 +78,25 @@ TEST(LoopClosingEstimator, KeyframesAcrossResetsAndWithoutLoopsItIsEkfFr) {
   }
   const io::Trajectory optimized = lc.optimized_trajectory();
   ASSERT_EQ(optimized.size(), frames.size());
+  EXPECT_EQ(lc.filter_trajectory().size(), frames.size());
+  // The run files, and the summary keys `ekfslam run` prints (apps/ekfslam/run_command.cpp).
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "ekfslam_test_loop_outputs";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const nlohmann::json summary = write_loop_outputs(dir, lc);
+  for (const char* key :
+       {"submaps", "keyframes", "keyframe_bytes", "bytes_per_keyframe", "processes", "nodes",
+        "reachable_pairs", "candidates", "accepted_loops", "optimizations"}) {
+    ASSERT_TRUE(summary.contains(key) && summary[key].is_number_unsigned()) << key;
+  }
+  EXPECT_TRUE(summary["loop_ms"].is_number());
+  EXPECT_EQ(summary["submaps"].get<std::size_t>(), resets);
+  EXPECT_EQ(summary["keyframes"].get<std::size_t>(), keyframes.size());
+  for (const char* file : {"trajectory_optimized.txt", "loops.jsonl", "graph.g2o"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+  }
+  std::filesystem::remove_all(dir);
   if (loop.accepted_loops() == 0) {
     for (std::size_t k = 0; k < frames.size(); ++k) {
       EXPECT_LT((lc_steps[k].T_world_cam.t - fr_steps[k].T_world_cam.t).norm(), 1e-12) << k;

@@ -55,6 +55,9 @@ nlohmann::json write_loop_outputs(const std::filesystem::path& dir,
           {"keyframe_bytes", loop.keyframe_bytes()},
           {"bytes_per_keyframe", keyframes > 0 ? loop.keyframe_bytes() / keyframes : 0},
           {"processes", estimator.ended_processes() + 1},
+          // The filter processes that ended: what the submap design kept as submaps.
+          // `ekfslam run` (apps/ekfslam/run_command.cpp) prints this key.
+          {"submaps", estimator.ended_processes()},
           {"nodes", loop.graph().node_count()},
           {"reachable_pairs", loop.reachable_pairs()},
           {"candidates", estimator.candidates().size()},
