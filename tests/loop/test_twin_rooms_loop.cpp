@@ -33,9 +33,10 @@ namespace {
 
 constexpr double kFalseLoopM = 0.3;     // a loop this far from the truth is false...
 constexpr double kFalseLoopDeg = 10.0;  // ... or this far in rotation
-// ekf-fr-lc's ATE (online and optimized) at most this above ekf-fr's. Measured on seeds 0–3:
-// within 0.3 mm (no loop accepted, or 1–3 true short loops). With the NIS gate off, seed 0
-// accepts 13 false loops and the optimized ATE is 1.29 m against ekf-fr's 0.032 m.
+// ekf-fr-lc's ATE (online and optimized) at most this above ekf-fr's. Measured on seeds 0–3
+// (keyframes, 2026-12-24): no loop accepted, the ATEs equal. With the NIS gate off, seeds 0
+// and 1 accept 26 and 25 false loops and the optimized ATE is 1.39 / 1.37 m against ekf-fr's
+// 0.032 / 0.024 m.
 constexpr double kAteSlackM = 0.01;
 
 double angle_deg(const Quat& a, const Quat& b) {
