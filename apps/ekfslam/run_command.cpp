@@ -173,8 +173,8 @@ int run_run(const RunOptions& opt) {
   }
   if (nlohmann::json loop = methods::write_method_outputs(*estimator, opt.out); !loop.is_null()) {
     extra["loop"] = loop;  // ekf-fr-lc: trajectory_optimized.txt, loops.jsonl, graph.g2o
-    std::printf("loop closure: %zu submaps, %zu candidates, %zu loops accepted, %.1f ms\n",
-                loop["submaps"].get<std::size_t>(), loop["candidates"].get<std::size_t>(),
+    std::printf("loop closure: %zu keyframes, %zu candidates, %zu loops accepted, %.1f ms\n",
+                loop["keyframes"].get<std::size_t>(), loop["candidates"].get<std::size_t>(),
                 loop["accepted_loops"].get<std::size_t>(), loop["loop_ms"].get<double>());
   }
   writer.finish(summary, extra);

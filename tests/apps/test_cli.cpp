@@ -192,6 +192,22 @@ TEST(Cli, RunAcceptsTheBaselines) {
   EXPECT_TRUE(contains(text, "\"odometry\"")) << text;
 }
 
+TEST(Cli, RunWithLoopClosureWritesItsFilesAndPrintsItsKeyframes) {
+  test::ScratchDir dir("cli_run_loop");
+  const auto data = dir.path() / "wall";
+  test::write_wall_dataset(data, 8);
+  const auto out = dir.path() / "out";
+  const Result r = run("run " + data.string() + " --method ekf-fr-lc --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "loop closure: ")) << r.output;
+  EXPECT_TRUE(contains(r.output, " keyframes, ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "ekf-fr-lc: 8 frames")) << r.output;
+  for (const char* file :
+       {"trajectory.txt", "trajectory_optimized.txt", "loops.jsonl", "graph.g2o", "summary.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
+}
+
 TEST(Cli, ReportOfTwoRunsIsOneHtmlFile) {
   test::ScratchDir dir("cli_report");
   const auto data = dir.path() / "wall";

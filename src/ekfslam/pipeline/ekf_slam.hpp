@@ -111,6 +111,9 @@ class EkfSlamEstimator : public Estimator {
   }
   /// The filter process running now (filter_process.cpp).
   FilterProcess current_process() const;
+  /// The features of the frame the last step processed (VRO's current frame): what loop
+  /// closure keeps of a keyframe.
+  const frontend::FrameFeatures& current_features() const { return vro_.current_features(); }
 
  private:
   /// Where a new process starts (a reset): a pose and its world covariance.

@@ -1,8 +1,9 @@
 #pragma once
-// A filter process of `ekf` / `ekf-fr` as it ends (SPEC §5 reset, §8 restart): what loop
-// closure keeps of it as a submap (loop/submap.hpp, docs/loop_closure.md). The estimator
-// hands one to its observer (EkfSlamEstimator::set_process_observer) just before a new
-// process replaces it; EkfSlamEstimator::current_process() is the one still running.
+// A filter process of `ekf` / `ekf-fr` as it ends (SPEC §5 reset, §8 restart): loop closure
+// links the keyframes on either side of it through its last pose (loop/process_link.hpp,
+// docs/loop_closure.md). The estimator hands one to its observer
+// (EkfSlamEstimator::set_process_observer) just before a new process replaces it;
+// EkfSlamEstimator::current_process() is the one still running.
 
 #include <functional>
 #include <vector>
