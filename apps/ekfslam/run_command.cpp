@@ -119,6 +119,31 @@ void write_map(const viz::VoxelMap& map, double ms_per_frame, const std::string&
               ms_per_frame, png.c_str());
 }
 
+// The map again from the frames at the poses of `poses` (the optimized trajectory of a
+// loop-closing method), matched by timestamp; frames without a pose or that fail to load
+// are left out, as in the run. Returns the ms per frame added.
+double rebuild_map_at(viz::VoxelMap& map, const io::Dataset& dataset, pipeline::FrameRange range,
+                      const io::Trajectory& poses) {
+  const core::TimePoint start = core::now();
+  std::size_t next = 0, added = 0;
+  for (std::size_t i = range.begin; i < range.end; ++i) {
+    const double t = dataset.timestamp(i);
+    while (next < poses.size() && poses[next].timestamp < t - 1e-6) {
+      ++next;
+    }
+    if (next == poses.size() || poses[next].timestamp > t + 1e-6) {
+      continue;  // no pose for this frame (it failed to load during the run)
+    }
+    try {
+      map.add_frame(dataset.frame(i), poses[next].T_world_cam);
+      ++added;
+    } catch (const InputError&) {
+      // As in the run: an unreadable frame has no pose.
+    }
+  }
+  return added > 0 ? core::ms_since(start) / static_cast<double>(added) : 0.0;
+}
+
 int run_run(const RunOptions& opt) {
   cv::setNumThreads(opt.threads);
   const config::Config cfg =
@@ -202,13 +227,21 @@ int run_run(const RunOptions& opt) {
     std::printf("\n");
   }
   if (map) {
-    const io::Trajectory& run = writer.trajectory();
+    // A loop-closing method's map is built from its optimized poses (issue 17).
+    const std::optional<io::Trajectory> optimized = methods::optimized_trajectory(*estimator);
+    double map_ms = map_builder->ms_per_frame();
+    if (optimized) {
+      map.emplace(opt.map_config, cfg.method.vro.features.intensity);
+      map_ms = rebuild_map_at(*map, *dataset, range, *optimized);
+      std::printf("map from the optimized poses (trajectory_optimized.txt)\n");
+    }
+    const io::Trajectory& run = optimized ? *optimized : writer.trajectory();
     const io::Trajectory truth =
         dataset->ground_truth() && !run.empty()
             ? viz::poses_between(*dataset->ground_truth(), run.front().timestamp,
                                  run.back().timestamp, cfg.method.pipeline.max_time_difference_s)
             : io::Trajectory{};
-    write_map(*map, map_builder->ms_per_frame(), summary.method, run, truth, opt.map);
+    write_map(*map, map_ms, summary.method, run, truth, opt.map);
   }
   return 0;
 }
@@ -251,8 +284,9 @@ Subcommand add_run_command(CLI::App& app) {
       ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
   cmd->add_option("--map", opt->map,
-                  "Terrain map: the frames' points at the run's poses, one per voxel, as "
-                  "binary PLY, plus a top-down PNG with the trajectory next to it (FILE.png)");
+                  "Terrain map: the frames' points at the run's poses (ekf-fr-lc: the optimized "
+                  "poses), one per voxel, as binary PLY, plus a top-down PNG with the "
+                  "trajectory next to it (FILE.png)");
   cmd->add_option("--voxel-size", opt->map_config.voxel_size_m, "Voxel size of --map [m]")
       ->check(CLI::Range(0.001, 10.0))
       ->capture_default_str();

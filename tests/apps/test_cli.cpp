@@ -192,14 +192,17 @@ TEST(Cli, RunAcceptsTheBaselines) {
   EXPECT_TRUE(contains(text, "\"odometry\"")) << text;
 }
 
-TEST(Cli, RunWithLoopClosureWritesItsFilesAndPrintsItsKeyframes) {
+TEST(Cli, RunWithLoopClosureWritesItsFilesAndItsMapFromTheOptimizedPoses) {
   test::ScratchDir dir("cli_run_loop");
   const auto data = dir.path() / "wall";
   test::write_wall_dataset(data, 8);
   const auto out = dir.path() / "out";
-  const Result r = run("run " + data.string() + " --method ekf-fr-lc --out " + out.string());
+  const Result r = run("run " + data.string() + " --method ekf-fr-lc --out " + out.string() +
+                       " --map " + (out / "map.ply").string() + " --voxel-size 0.1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "loop closure: ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "map from the optimized poses")) << r.output;
+  EXPECT_GT(std::filesystem::file_size(out / "map.ply"), 1000u);
   EXPECT_TRUE(contains(r.output, " keyframes, ")) << r.output;
   EXPECT_TRUE(contains(r.output, "ekf-fr-lc: 8 frames")) << r.output;
   for (const char* file :

@@ -31,4 +31,11 @@ nlohmann::json write_method_outputs(const pipeline::Estimator& estimator,
   return nullptr;
 }
 
+std::optional<io::Trajectory> optimized_trajectory(const pipeline::Estimator& estimator) {
+  if (const auto* lc = dynamic_cast<const loop::LoopClosingEstimator*>(&estimator)) {
+    return lc->optimized_trajectory();
+  }
+  return std::nullopt;
+}
+
 }  // namespace ekfslam::methods

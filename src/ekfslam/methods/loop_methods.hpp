@@ -6,9 +6,11 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "ekfslam/io/trajectory.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
 #include "ekfslam/pipeline/pipeline_config.hpp"
 
@@ -27,5 +29,10 @@ namespace ekfslam::methods {
 /// what summary.json gets under "loop", or null for the other methods.
 nlohmann::json write_method_outputs(const pipeline::Estimator& estimator,
                                     const std::filesystem::path& dir);
+
+/// After the run, the trajectory the method optimized (ekf-fr-lc: one pose per processed
+/// step, trajectory_optimized.txt); std::nullopt for the other methods.
+[[nodiscard]] std::optional<io::Trajectory> optimized_trajectory(
+    const pipeline::Estimator& estimator);
 
 }  // namespace ekfslam::methods

@@ -18,4 +18,8 @@ nlohmann::json write_method_outputs(const pipeline::Estimator&, const std::files
   return nullptr;
 }
 
+std::optional<io::Trajectory> optimized_trajectory(const pipeline::Estimator&) {
+  return std::nullopt;
+}
+
 }  // namespace ekfslam::methods
