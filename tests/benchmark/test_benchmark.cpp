@@ -6,8 +6,10 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
+#include "ekfslam/benchmark/aggregate.hpp"
 #include "ekfslam/benchmark/suite.hpp"
 #include "ekfslam/benchmark/tables.hpp"
 #include "ekfslam/core/error.hpp"
@@ -122,6 +124,46 @@ TEST(Statistic, IsTheMeanAndSampleStdOfTheDefinedValues) {
   EXPECT_EQ(format_statistic(s, 2), "2.00 (1.00)");
   EXPECT_EQ(format_statistic(one, 1), "4.0");
   EXPECT_EQ(format_statistic(Statistic{}, 3), "–");
+}
+
+// A run of `method` with ATE `ate`; with an optimized trajectory of ATE `optimized_ate`.
+JobResult result_of(const std::string& method, double ate,
+                    std::optional<double> optimized_ate = std::nullopt) {
+  JobResult r;
+  r.job = {0, method, 0};
+  r.metrics = eval::TrajectoryMetrics{};
+  r.metrics->ate_rmse_m = ate;
+  r.nees = eval::TrajectoryNees{};
+  r.nees->pose.median = 7.0;
+  r.loop.loop_closure_error_m = 1.0;
+  if (optimized_ate) {
+    r.optimized_metrics = eval::TrajectoryMetrics{};
+    r.optimized_metrics->ate_rmse_m = *optimized_ate;
+    r.optimized_loop = eval::LoopMetrics{};
+    r.optimized_loop->loop_closure_error_m = 0.01;
+  }
+  return r;
+}
+
+TEST(Aggregate, AnOptimizedTrajectoryIsARowOfItsOwnAfterItsMethod) {
+  std::vector<Sequence> sequences(1);
+  sequences[0].name = "loop";
+  sequences[0].is_loop = true;
+  const std::vector<MethodRow> rows =
+      aggregate(sequences, {result_of("ekf-fr-lc", 0.2, 0.05), result_of("vro", 0.3),
+                            result_of("ekf-fr-lc", 0.4, 0.07)});
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].method, "ekf-fr-lc");
+  EXPECT_EQ(rows[1].method, optimized_row_name("ekf-fr-lc"));
+  EXPECT_EQ(rows[1].method, "ekf-fr-lc (optimized)");
+  EXPECT_EQ(rows[2].method, "vro");
+  EXPECT_DOUBLE_EQ(rows[0].ate_rmse_m.mean, 0.3);
+  EXPECT_DOUBLE_EQ(rows[1].ate_rmse_m.mean, 0.06);
+  EXPECT_EQ(rows[1].runs, 2u);
+  EXPECT_DOUBLE_EQ(rows[0].loop_gap_m.mean, 1.0);
+  EXPECT_DOUBLE_EQ(rows[1].loop_gap_m.mean, 0.01);
+  EXPECT_DOUBLE_EQ(rows[0].nees_median.mean, 7.0);
+  EXPECT_EQ(rows[1].nees_median.n, 0u);  // the optimized poses have no covariance
 }
 
 class RealSuite : public BenchmarkData {

@@ -32,7 +32,37 @@ struct Samples {
   }
 };
 
+// The result as its optimized trajectory's row sees it.
+JobResult optimized_view(const JobResult& r) {
+  JobResult view = r;
+  view.job.method = optimized_row_name(r.job.method);
+  view.metrics = r.optimized_metrics;
+  view.loop = *r.optimized_loop;
+  view.nees.reset();
+  view.jumps.reset();
+  view.optimized_metrics.reset();
+  view.optimized_loop.reset();
+  return view;
+}
+
+// The results with each optimized trajectory after its run, as a result of its own.
+std::vector<JobResult> with_optimized_views(const std::vector<JobResult>& results) {
+  std::vector<JobResult> all;
+  all.reserve(results.size());
+  for (const JobResult& r : results) {
+    all.push_back(r);
+    if (r.optimized_loop) {
+      all.push_back(optimized_view(r));
+    }
+  }
+  return all;
+}
+
 }  // namespace
+
+std::string optimized_row_name(const std::string& method) {
+  return method + " (optimized)";
+}
 
 Statistic statistic(const std::vector<double>& values) {
   Statistic s;
@@ -63,7 +93,7 @@ std::vector<MethodRow> aggregate(const std::vector<Sequence>& sequences,
                                  const std::vector<JobResult>& results) {
   std::vector<MethodRow> rows;
   std::vector<Samples> samples;
-  for (const JobResult& r : results) {
+  for (const JobResult& r : with_optimized_views(results)) {
     auto it = std::find_if(rows.begin(), rows.end(), [&](const MethodRow& row) {
       return row.sequence == r.job.sequence && row.method == r.job.method;
     });

@@ -46,7 +46,12 @@ struct MethodRow {
   Statistic fps;               ///< 1000 / ms_per_frame
 };
 
-/// One row per (sequence, method) in the order the jobs first name them.
+/// The name of the row of a method's optimized trajectory: "ekf-fr-lc (optimized)".
+std::string optimized_row_name(const std::string& method);
+
+/// One row per (sequence, method) in the order the jobs first name them; a method whose
+/// results carry an optimized trajectory gets a second row, optimized_row_name(method),
+/// right after its own (its trajectory metrics; resets, failures and timing as the run's).
 std::vector<MethodRow> aggregate(const std::vector<Sequence>& sequences,
                                  const std::vector<JobResult>& results);
 

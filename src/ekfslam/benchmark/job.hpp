@@ -43,6 +43,12 @@ struct JobResult {
   std::optional<eval::JumpCount> jumps;
   /// The estimate alone: |last − first| and its own length.
   eval::LoopMetrics loop;
+  /// A loop-closing method's optimized trajectory (ekf-fr-lc: trajectory_optimized.txt): its
+  /// metrics against the ground truth (when there is one) and its loop gap. aggregate()
+  /// reports them as a row of their own, `<method> (optimized)`, without NEES or jumps (the
+  /// optimized poses have no covariance).
+  std::optional<eval::TrajectoryMetrics> optimized_metrics;
+  std::optional<eval::LoopMetrics> optimized_loop;
   double wall_s = 0.0;            ///< the job's whole time: loading, running, evaluating, writing
   std::filesystem::path run_dir;  ///< trajectory.txt, log.jsonl, summary.json
 

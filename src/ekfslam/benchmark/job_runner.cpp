@@ -76,6 +76,13 @@ JobResult run_job(const Sequence& sequence, const Job& job, const RunnerOptions&
       }
     }
     result.loop = eval::evaluate_loop(writer.trajectory());
+    if (const std::optional<io::Trajectory> optimized = methods::optimized_trajectory(*estimator)) {
+      if (dataset->ground_truth()) {
+        result.optimized_metrics =
+            eval::evaluate_trajectory(*dataset->ground_truth(), *optimized, options.eval);
+      }
+      result.optimized_loop = eval::evaluate_loop(*optimized);
+    }
   } catch (const std::exception& e) {
     // A failed job must not stop the others; its message goes into the tables.
     result.error = e.what();
