@@ -6,6 +6,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -119,11 +120,11 @@ void write_map(const viz::VoxelMap& map, double ms_per_frame, const std::string&
               ms_per_frame, png.c_str());
 }
 
-// The map again from the frames at the poses of `poses` (the optimized trajectory of a
-// loop-closing method), matched by timestamp; frames without a pose or that fail to load
-// are left out, as in the run. Returns the ms per frame added.
-double rebuild_map_at(viz::VoxelMap& map, const io::Dataset& dataset, pipeline::FrameRange range,
-                      const io::Trajectory& poses) {
+// The map from the frames at the poses of `poses` (the optimized trajectory of a
+// loop-closing method, after the run), matched by timestamp; frames without a pose or that
+// fail to load are left out, as in the run. Returns the ms per frame added.
+double map_at_poses(viz::VoxelMap& map, const io::Dataset& dataset, pipeline::FrameRange range,
+                    const io::Trajectory& poses) {
   const core::TimePoint start = core::now();
   std::size_t next = 0, added = 0;
   for (std::size_t i = range.begin; i < range.end; ++i) {
@@ -170,10 +171,16 @@ int run_run(const RunOptions& opt) {
   }
   std::optional<viz::VoxelMap> map;
   std::optional<MapBuilder> map_builder;
+  // A loop-closing method's map is built after the run, from its optimized poses (issue 17).
+  const std::vector<std::string> loop_methods = methods::loop_method_names();
+  const bool map_after_run =
+      std::find(loop_methods.begin(), loop_methods.end(), opt.method) != loop_methods.end();
   if (!opt.map.empty()) {
     map.emplace(opt.map_config, cfg.method.vro.features.intensity);
-    map_builder.emplace(*map);
-    observers.push_back(&*map_builder);
+    if (!map_after_run) {
+      map_builder.emplace(*map);
+      observers.push_back(&*map_builder);
+    }
   }
   ProgressLine progress_line(progress_wanted(opt.quiet), opt.method, "frame",
                              range.end - range.begin);
@@ -227,12 +234,11 @@ int run_run(const RunOptions& opt) {
     std::printf("\n");
   }
   if (map) {
-    // A loop-closing method's map is built from its optimized poses (issue 17).
-    const std::optional<io::Trajectory> optimized = methods::optimized_trajectory(*estimator);
-    double map_ms = map_builder->ms_per_frame();
+    const std::optional<io::Trajectory> optimized =
+        map_after_run ? methods::optimized_trajectory(*estimator) : std::nullopt;
+    double map_ms = map_builder ? map_builder->ms_per_frame() : 0.0;
     if (optimized) {
-      map.emplace(opt.map_config, cfg.method.vro.features.intensity);
-      map_ms = rebuild_map_at(*map, *dataset, range, *optimized);
+      map_ms = map_at_poses(*map, *dataset, range, *optimized);
       std::printf("map from the optimized poses (trajectory_optimized.txt)\n");
     }
     const io::Trajectory& run = optimized ? *optimized : writer.trajectory();

@@ -58,13 +58,6 @@ std::vector<FeatureRecord> feature_records(const filter::EkfState& state,
   return records;
 }
 
-/// Sets mask[k] for each of `keypoints`.
-void mark(std::vector<bool>& mask, const std::vector<std::size_t>& keypoints) {
-  for (const std::size_t k : keypoints) {
-    mask[k] = true;
-  }
-}
-
 /// Sets mask[keypoint] for each ICM of `icm` whose feature is among `inlier_features`: the
 /// keypoints the map observed at this step.
 void mark_observed_keypoints(const filter::IndividualCompatibilityResult& icm,
@@ -114,7 +107,9 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
                                       const camera::PinholeCamera& camera) {
   StepResult step = step_from_vro(timestamp, vro, vro_.current_features(), records_features());
   FilterDiagnostics diag;
-  current_in_map_.assign(vro_.current_features().keypoints.size(), false);
+  if (counts_shared_odometry()) {
+    current_in_map_.assign(vro_.current_features().keypoints.size(), false);
+  }
   measure_keypoint_noise(vro, camera);  // beyond the paper: R of this step (SPEC §4.B)
   diag.pixel_sigma_px = config_.update.pixel_sigma_px;
   filter::IndividualCompatibilityResult icm;  // the step's last search (SPEC §4.B)
@@ -124,11 +119,12 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
   if (!started_) {
     // SPEC §3: the first process starts at the first frame, whose keypoints seed the map.
     const frontend::FrameFeatures& features = vro_.current_features();
-    mark(current_in_map_,
-         start_process(T_world_cam0_,
-                       diagonal_pose_covariance(config_.initial_sigma_translation_m,
-                                                config_.initial_sigma_rotation),
-                       features, all_indices(features.keypoints.size()), camera, diag));
+    mark_map_keypoints(
+        current_in_map_,
+        start_process(T_world_cam0_,
+                      diagonal_pose_covariance(config_.initial_sigma_translation_m,
+                                               config_.initial_sigma_rotation),
+                      features, all_indices(features.keypoints.size()), camera, diag));
     started_ = true;
   } else if (vro.status == frontend::VroStatus::frozen_frame) {
     // The frame repeats the reference exactly: no new measurement (a stalled sensor, or
@@ -170,10 +166,12 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
     map_descriptors_ = with_latest_descriptors(
         map_descriptors_, vro_.current_features().descriptors, icm.matches, inliers);
   }
-  mark_observed_keypoints(icm, inliers, current_in_map_);
-  // (A reset's rerun marked frame k−1's keypoints in reference_in_map_ for its prediction.)
-  if (vro_.current_becomes_reference()) {
-    reference_in_map_ = current_in_map_;  // the next step's VRO matches against this frame
+  if (counts_shared_odometry()) {
+    mark_observed_keypoints(icm, inliers, current_in_map_);
+    // (A reset's rerun marked frame k−1's keypoints in reference_in_map_ for its prediction.)
+    if (vro_.current_becomes_reference()) {
+      reference_in_map_ = current_in_map_;  // the next step's VRO matches against this frame
+    }
   }
   if (records_features()) {
     diag.features = feature_records(state_, frame_in_world(), icm, inliers, diag.liis);
@@ -213,6 +211,16 @@ Mat7 EkfSlamEstimator::process_pose_covariance() const {
   // start exact (as a world-frame process treats it).
   const filter::PoseWithCovariance in_start = filter::camera_in_reference(state_);
   return propagate_pose_covariance(T_world_start_, Mat7::Zero(), in_start.T, in_start.P);
+}
+
+void EkfSlamEstimator::mark_map_keypoints(std::vector<bool>& mask,
+                                          const std::vector<std::size_t>& keypoints) const {
+  if (!counts_shared_odometry()) {
+    return;
+  }
+  for (const std::size_t k : keypoints) {
+    mask[k] = true;
+  }
 }
 
 void EkfSlamEstimator::move_frame_to_camera() {
@@ -511,9 +519,12 @@ std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
   diag.consistency_ms = before.consistency_ms;
   world_covariance_.anchor(start.T_world_cam, start.world_covariance);
   // The new map's points are keypoints of frame k−1, VRO's reference of step k.
-  reference_in_map_.assign(vro_.previous_features().keypoints.size(), false);
-  mark(reference_in_map_, start_process(start.T_world_cam, P_pose, vro_.previous_features(),
-                                        candidates, camera, diag));
+  if (counts_shared_odometry()) {
+    reference_in_map_.assign(vro_.previous_features().keypoints.size(), false);
+  }
+  mark_map_keypoints(
+      reference_in_map_,
+      start_process(start.T_world_cam, P_pose, vro_.previous_features(), candidates, camera, diag));
   diag.reset = true;
   return filter_step(camera, vro, icm, diag);  // step k again, in the new process
 }
@@ -539,8 +550,8 @@ bool EkfSlamEstimator::restart_if_unhealthy(const camera::PinholeCamera& camera,
     candidates.push_back(m.current);
   }
   world_covariance_.anchor(T_world_previous, world_pose_covariance_);
-  mark(current_in_map_,
-       start_process(T, P_pose, vro_.current_features(), candidates, camera, diag));
+  mark_map_keypoints(current_in_map_,
+                     start_process(T, P_pose, vro_.current_features(), candidates, camera, diag));
   diag.reset = true;
   diag.reset_reason = finite ? "covariance" : "non_finite";
   return true;
@@ -560,7 +571,8 @@ void EkfSlamEstimator::add_new_features(const camera::PinholeCamera& camera,
       candidates.push_back(m.current);
     }
   }
-  mark(current_in_map_, initialize_features(vro_.current_features(), candidates, camera, diag));
+  mark_map_keypoints(current_in_map_,
+                     initialize_features(vro_.current_features(), candidates, camera, diag));
 }
 
 }  // namespace ekfslam::pipeline

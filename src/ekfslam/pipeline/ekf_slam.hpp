@@ -123,6 +123,11 @@ class EkfSlamEstimator : public Estimator {
   };
 
   bool robocentric() const { return config_.frame == FilterFrame::robocentric; }
+  // SharedOdometry::inflate needs to know which keypoints the map used; ignore skips the
+  // bookkeeping (current_in_map_ and reference_in_map_ stay empty).
+  bool counts_shared_odometry() const { return config_.shared_odometry == SharedOdometry::inflate; }
+  // Sets mask[k] for each of `keypoints` when counts_shared_odometry().
+  void mark_map_keypoints(std::vector<bool>& mask, const std::vector<std::size_t>& keypoints) const;
   // The camera in the world, and its covariance within the current process (world
   // coordinates [r, q]): the state's pose itself in the world frame; composed with the
   // origin and the process start when robocentric.
@@ -232,7 +237,8 @@ class EkfSlamEstimator : public Estimator {
   core::Pose T_world_start_;
   frontend::Descriptors map_descriptors_;  ///< row i describes state_.features[i]
   /// The keypoints of the current frame / of VRO's reference frame that the map used (an
-  /// inlier's observation or a new feature's point): SharedOdometry::inflate's m.
+  /// inlier's observation or a new feature's point): SharedOdometry::inflate's m (empty
+  /// with ignore).
   std::vector<bool> current_in_map_;
   std::vector<bool> reference_in_map_;
   /// The current process's anchor (reset: x̂_{k−1|k−1}) and the world covariance of the last
