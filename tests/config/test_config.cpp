@@ -113,6 +113,10 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
             pipeline::MapDescriptor::latest);
   EXPECT_NE(error_of("ekf:\n  map_descriptor: newest\n").find("ekf.map_descriptor"),
             std::string::npos);
+  EXPECT_EQ(parse_config("ekf:\n  landmark_drift_px: 0.2\n", "w.yaml").method.ekf.landmark_drift_px,
+            0.2);
+  EXPECT_NE(error_of("ekf:\n  landmark_drift_px: -1\n").find("ekf.landmark_drift_px"),
+            std::string::npos);
   EXPECT_NE(error_of("ekf:\n  range_gate_probability: 1.5\n").find("ekf.range_gate_probability"),
             std::string::npos);
 }

@@ -133,6 +133,7 @@ void visit_fields(Visitor& v, Config& c) {
     v.choice("map_descriptor", e.map_descriptor,
              ChoiceNames<pipeline::MapDescriptor>{{"first", pipeline::MapDescriptor::first},
                                                   {"latest", pipeline::MapDescriptor::latest}});
+    v.number("landmark_drift_px", e.landmark_drift_px, 0.0, 100.0);
   });
 
   filter::ConsistencyConfig& t = e.consistency;

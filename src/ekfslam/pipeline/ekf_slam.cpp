@@ -6,6 +6,7 @@
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/filter/landmark_drift.hpp"
 #include "ekfslam/filter/range_update.hpp"
 #include "ekfslam/filter/reference_pose.hpp"
 #include "ekfslam/filter/state_operations.hpp"
@@ -297,7 +298,7 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
                                                        const frontend::VroResult& vro,
                                                        filter::IndividualCompatibilityResult& icm,
                                                        FilterDiagnostics& diag) {
-  if (!predict(vro, diag)) {  // SPEC §4.B
+  if (!predict(camera, vro, diag)) {  // SPEC §4.B
     return {};
   }
   icm = search(camera, diag);  // SPEC §4.B
@@ -324,8 +325,11 @@ std::vector<std::size_t> EkfSlamEstimator::filter_step(const camera::PinholeCame
   return record_inlier_nis(icm, inliers);  // for the consistency test (SPEC §5)
 }
 
-bool EkfSlamEstimator::predict(const frontend::VroResult& vro, FilterDiagnostics& diag) {
+bool EkfSlamEstimator::predict(const camera::PinholeCamera& camera, const frontend::VroResult& vro,
+                               FilterDiagnostics& diag) {
   const core::ScopedStageTimer timer(diag.predict_match_ms);
+  filter::add_landmark_drift(state_, state_.T_world_cam(), config_.landmark_drift_px,
+                             camera.intrinsics().fx, camera.intrinsics().fy);  // beyond the paper
   if (vro.ok() && config_.shared_odometry == SharedOdometry::inflate) {
     diag.odometry_inflation = shared_odometry_inflation(vro.inlier_matches, reference_in_map_);
   }

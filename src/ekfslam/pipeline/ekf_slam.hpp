@@ -83,6 +83,10 @@ struct EkfSlamConfig {
   /// keeps SPEC §4.B's descriptor from the feature's initialization; latest takes the
   /// descriptor of its last inlier observation, so the stored appearance follows the track.
   MapDescriptor map_descriptor = MapDescriptor::first;
+  /// [extension] The keypoints' drift along a track (filter/landmark_drift.hpp): before each
+  /// prediction every feature random-walks by this many pixels seen from camera k−1. 0 keeps
+  /// SPEC §1's fixed world points.
+  double landmark_drift_px = 0.0;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
@@ -165,7 +169,8 @@ class EkfSlamEstimator : public Estimator {
   // The stages of filter_step, each timed into its diag field and reporting its outcome in
   // diag.update. SPEC §4.B: the prediction with u_{k−1}, Q_{k−1}; false when they are not
   // finite (the step is then skipped).
-  [[nodiscard]] bool predict(const frontend::VroResult& vro, FilterDiagnostics& diag);
+  [[nodiscard]] bool predict(const camera::PinholeCamera& camera, const frontend::VroResult& vro,
+                             FilterDiagnostics& diag);
   // SPEC §4.B: the individually compatible matches, and the features' view counts (§6).
   [[nodiscard]] filter::IndividualCompatibilityResult search(const camera::PinholeCamera& camera,
                                                              FilterDiagnostics& diag);
