@@ -167,8 +167,8 @@ class EkfSlamEstimator : public Estimator {
                                        filter::IndividualCompatibilityResult& icm,
                                        FilterDiagnostics& diag);
   // The stages of filter_step, each timed into its diag field and reporting its outcome in
-  // diag.update. SPEC §4.B: the prediction with u_{k−1}, Q_{k−1}; false when they are not
-  // finite (the step is then skipped).
+  // diag.update. SPEC §4.B: the prediction with u_{k−1}, Q_{k−1} (after the features' drift,
+  // ekf.landmark_drift_px); false when they are not finite (the step is then skipped).
   [[nodiscard]] bool predict(const camera::PinholeCamera& camera, const frontend::VroResult& vro,
                              FilterDiagnostics& diag);
   // SPEC §4.B: the individually compatible matches, and the features' view counts (§6).
