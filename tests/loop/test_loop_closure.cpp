@@ -1,6 +1,7 @@
 // Loop closure over keyframes (loop/loop_closure.hpp) on synthetic keyframes with known
-// truth: a closed loop found and its drift removed, two identical rooms that must not be
-// taken for one, and the correction's covariance against its Jacobian.
+// truth: a closed loop found and its drift removed, a second lap that keeps one keyframe per
+// place, two identical rooms that must not be taken for one, and the correction's covariance
+// against its Jacobian.
 
 #include "ekfslam/loop/loop_closure.hpp"
 
@@ -117,6 +118,45 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
     const core::Pose corrected = core::compose(run.loop.correction(), online.back());
     EXPECT_LT((corrected.t - optimized.back().t).norm(), 1e-9);
   }
+}
+
+TEST(LoopClosure, ASecondLapKeepsOneKeyframePerPlaceAndStillClosesLoops) {
+  // Two laps of the circle: in the second every keyframe is at a place the first has.
+  std::vector<core::Pose> anchors = circle_anchors(16, 5.0);
+  anchors.pop_back();
+  const std::vector<core::Pose> lap = anchors;
+  anchors.insert(anchors.end(), lap.begin(), lap.end());
+  anchors.push_back(lap.front());
+  core::RandomSource rng(4);
+  const test::Landmarks landmarks =
+      test::random_landmarks(600, Vec3(-7, -1, -7), Vec3(7, 1, 7), rng);
+  const test::KeyframeSequence s =
+      test::keyframe_sequence(anchors, landmarks, 0.05, 0.02, 3.0, rng);
+  LoopClosureConfig keep_all;
+  keep_all.release_revisits = false;
+  const LoopRun all = run_keyframes(s, keep_all);
+  const LoopRun released = run_keyframes(s);
+  EXPECT_EQ(all.loop.released_keyframes(), 0u);
+  // Every second-lap keyframe with an accepted loop to its twin released its keypoints...
+  std::size_t revisits = 0;
+  for (const LoopCandidate& c : released.candidates) {
+    EXPECT_TRUE(released.loop.keyframes()[c.earlier].has_appearance())
+        << "a released keyframe was a candidate: " << c.earlier;
+    if (c.accepted() && !moved_enough(core::Pose{}, c.T_earlier_later, KeyframeConfig{}) &&
+        !released.loop.keyframes()[c.later].has_appearance()) {
+      ++revisits;
+    }
+  }
+  EXPECT_GE(released.loop.released_keyframes(), 8u);
+  EXPECT_EQ(released.loop.released_keyframes(), revisits);
+  for (std::size_t i = 0; i < 16; ++i) {
+    EXPECT_TRUE(released.loop.keyframes()[i].has_appearance()) << i;  // the first lap's stay
+  }
+  EXPECT_LT(released.loop.keyframe_bytes(), all.loop.keyframe_bytes());
+  // ... and the loops still hold the second lap to the first.
+  EXPECT_GE(released.loop.accepted_loops(), 8u);
+  const std::size_t last = s.true_poses.size() - 1;
+  EXPECT_LT((released.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
 }
 
 TEST(LoopClosure, TwoIdenticalRoomsAreNotTakenForOne) {

@@ -71,6 +71,11 @@ std::size_t Keyframe::memory_bytes() const {
   return sizeof(Keyframe) + p_cam.capacity() * sizeof(Eigen::Vector3f) + descriptors.bytes();
 }
 
+void Keyframe::release_appearance() {
+  std::vector<Eigen::Vector3f>().swap(p_cam);
+  descriptors = CompactDescriptors();
+}
+
 Keyframe make_keyframe(const frontend::FrameFeatures& features, const core::Pose& T_world_cam,
                        const KeyframeConfig& config) {
   Keyframe kf;

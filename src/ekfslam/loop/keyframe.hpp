@@ -58,6 +58,10 @@ struct Keyframe {
 
   /// Heap bytes held (points and descriptors), plus the struct.
   std::size_t memory_bytes() const;
+  /// Whether it still holds its keypoints (a revisit's are released: loop_closure.hpp).
+  bool has_appearance() const { return !p_cam.empty(); }
+  /// Releases the points and descriptors: the keyframe stays a pose in the graph.
+  void release_appearance();
 };
 
 /// A keyframe of `features` (the strongest max_keypoints keypoints); id, step and process set

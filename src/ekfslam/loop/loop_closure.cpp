@@ -109,7 +109,25 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
   if (graph_.edges().size() > edges_before) {
     optimize(edges_before);
   }
+  release_if_revisit(candidates);
   return candidates;
+}
+
+void LoopClosure::release_if_revisit(const std::vector<LoopCandidate>& candidates) {
+  if (!config_.release_revisits) {
+    return;
+  }
+  const bool revisit =
+      std::any_of(candidates.begin(), candidates.end(), [&](const LoopCandidate& c) {
+        return c.accepted() && !moved_enough(core::Pose{}, c.T_earlier_later, config_.keyframes);
+      });
+  if (revisit) {
+    Keyframe& newest = keyframes_.back();
+    keyframe_bytes_ -= newest.memory_bytes();
+    newest.release_appearance();
+    keyframe_bytes_ += newest.memory_bytes();
+    ++released_;
+  }
 }
 
 std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
@@ -127,8 +145,8 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
   for (std::size_t i = j; i-- > 0;) {
     C_i_j = compound_covariance(links_[i].T_a_b, links_[i].covariance, T_i_j, C_i_j);
     T_i_j = core::compose(links_[i].T_a_b, T_i_j);
-    if (i + config_.min_keyframe_separation > j) {
-      continue;
+    if (i + config_.min_keyframe_separation > j || !keyframes_[i].has_appearance()) {
+      continue;  // too near along the chain, or a released revisit
     }
     const core::Pose T_predicted = core::compose(core::inverse(graph_.pose(i)), T_world_j);
     const Mat6 C_chain = config_.chain_covariance_scale * C_i_j;

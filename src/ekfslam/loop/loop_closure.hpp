@@ -58,6 +58,12 @@ struct LoopClosureConfig {
   /// covariance is overconfident (its median pose NEES on the simulated loops is 4.4–14.6
   /// where 5.3 is consistent: up to 2.8×), and a true loop must not fail the NIS gate for it.
   double chain_covariance_scale = 3.0;
+  /// One keyframe per place (bounded memory): a new keyframe with an accepted loop to an
+  /// earlier one it is not keyframes.translation_m / rotation_rad away from (by the verified
+  /// relative pose: it would not have been made with that one as the last keyframe) releases
+  /// its keypoints and stays a pose in the graph; later keyframes are compared with the
+  /// earlier one. false keeps every keyframe's keypoints.
+  bool release_revisits = true;
 };
 
 /// What became of a loop candidate.
@@ -109,11 +115,13 @@ class LoopClosure {
   const PoseGraph& graph() const { return graph_; }
   std::size_t accepted_loops() const { return accepted_; }
   const std::vector<PoseGraphSummary>& optimizations() const { return optimizations_; }
-  /// Bytes of the keyframes (Keyframe::memory_bytes, summed).
+  /// Bytes of the keyframes (Keyframe::memory_bytes, summed, after the releases).
   std::size_t keyframe_bytes() const { return keyframe_bytes_; }
   /// Earlier keyframes that passed the reachability gate, over all keyframes (at most
   /// max_candidates of each keyframe's were tested).
   std::size_t reachable_pairs() const { return reachable_; }
+  /// Keyframes that released their keypoints at a revisit (LoopClosureConfig::release_revisits).
+  std::size_t released_keyframes() const { return released_; }
 
  private:
   struct Reachable {
@@ -126,6 +134,9 @@ class LoopClosure {
   std::vector<Reachable> reachable_keyframes();
   LoopCandidate test_candidate(const Reachable& r);
   void optimize(std::size_t edges_before);
+  /// Releases the newest keyframe's keypoints when one of its accepted `candidates` shows it
+  /// at an earlier keyframe's place (LoopClosureConfig::release_revisits).
+  void release_if_revisit(const std::vector<LoopCandidate>& candidates);
 
   LoopClosureConfig config_;
   core::RandomSource rng_;
@@ -136,6 +147,7 @@ class LoopClosure {
   std::vector<PoseGraphSummary> optimizations_;
   std::size_t keyframe_bytes_ = 0;
   std::size_t reachable_ = 0;
+  std::size_t released_ = 0;
   double reach_gate_ = 0.0;
   double nis_gate_ = 0.0;
 };
