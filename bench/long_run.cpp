@@ -3,7 +3,9 @@
 // methods::make_estimator as `ekfslam run` builds it, one OpenCV thread). For every block
 // of frames it prints the estimator's CPU ms per frame, the process's resident set and its
 // peak so far, and the features in the filter; none of them may grow with the length of
-// the run (docs/robustness.md, "Long runs").
+// the run (docs/robustness.md, "Long runs"). With ekf-fr-lc also its loop closure's wall ms
+// per frame, detection (keyframes, candidates, verification) and the pose graph's solves
+// apart, and the block's worst step of solves (docs/loop_closure.md).
 //
 //   build/bench/long_run [--frames 20000] [--block 1000] [--scenario paper-indoor-7]
 //                        [--method ekf-fr] [--config FILE] [--seed 0]
@@ -43,8 +45,19 @@ struct Block {
   std::size_t map_size_sum = 0;
   std::size_t map_size_max = 0;
   std::size_t resets = 0;
+  double loop_detection_ms = 0.0;  ///< ekf-fr-lc's stages (wall ms), 0 for the others
+  double loop_optimization_ms = 0.0;
+  double loop_optimization_max_ms = 0.0;  ///< the block's worst step
 
   void add(const pipeline::StepResult& step, double cpu_ms, double frame_render_ms) {
+    for (const auto& [stage, ms] : step.ms_per_stage) {
+      if (stage == "loop_detection") {
+        loop_detection_ms += ms;
+      } else if (stage == "loop_optimization") {
+        loop_optimization_ms += ms;
+        loop_optimization_max_ms = std::max(loop_optimization_max_ms, ms);
+      }
+    }
     estimator_cpu_ms += cpu_ms;
     render_ms += frame_render_ms;
     ++frames;
@@ -57,18 +70,20 @@ struct Block {
 };
 
 void print_header() {
-  std::printf("%8s %6s %14s %10s %8s %9s %9s %8s %7s\n", "frames", "laps", "cpu_ms/frame",
-              "render_ms", "rss_MiB", "peak_MiB", "map_mean", "map_max", "resets");
+  std::printf("%8s %6s %14s %10s %8s %9s %9s %8s %7s %8s %8s %8s\n", "frames", "laps",
+              "cpu_ms/frame", "render_ms", "rss_MiB", "peak_MiB", "map_mean", "map_max", "resets",
+              "loop_ms", "opt_ms", "opt_max");
 }
 
 void print_block(std::size_t frames_done, double laps, const Block& block) {
   const core::ProcessMemory memory = core::process_memory();
   const double n = static_cast<double>(std::max<std::size_t>(block.frames, 1));
-  std::printf("%8zu %6.1f %14.2f %10.2f %8.1f %9.1f %9.1f %8zu %7zu\n", frames_done, laps,
-              block.estimator_cpu_ms / n, block.render_ms / n,
-              static_cast<double>(memory.rss_kib) / 1024.0,
-              static_cast<double>(memory.peak_rss_kib) / 1024.0,
-              static_cast<double>(block.map_size_sum) / n, block.map_size_max, block.resets);
+  std::printf(
+      "%8zu %6.1f %14.2f %10.2f %8.1f %9.1f %9.1f %8zu %7zu %8.2f %8.2f %8.1f\n", frames_done, laps,
+      block.estimator_cpu_ms / n, block.render_ms / n, static_cast<double>(memory.rss_kib) / 1024.0,
+      static_cast<double>(memory.peak_rss_kib) / 1024.0,
+      static_cast<double>(block.map_size_sum) / n, block.map_size_max, block.resets,
+      block.loop_detection_ms / n, block.loop_optimization_ms / n, block.loop_optimization_max_ms);
   std::fflush(stdout);
 }
 

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -28,11 +29,26 @@ TEST(SimulatedLoop, IndoorSixClosesAtTheStartAndTheOptimizedTrajectoryBeatsEkfFr
   const pipeline::MethodConfig config;  // the defaults `ekfslam run` uses
   LoopClosingEstimator lc(config.vro, config.ekf, LoopClosureConfig{}, truth.front().T_world_cam,
                           0);
+  double optimization_ms = 0.0;  // the steps' loop_optimization stage, summed
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    lc.process(renderer.render(k));
+    const pipeline::StepResult step = lc.process(renderer.render(k));
+    const auto stage_ms = [&](const char* name) {
+      const auto it = std::find_if(step.ms_per_stage.begin(), step.ms_per_stage.end(),
+                                   [&](const auto& s) { return s.first == name; });
+      return it == step.ms_per_stage.end() ? -1.0 : it->second;
+    };
+    ASSERT_GE(stage_ms("loop_detection"), 0.0) << k;
+    ASSERT_GE(stage_ms("loop_optimization"), 0.0) << k;
+    optimization_ms += stage_ms("loop_optimization");
   }
   const LoopClosure& loop = lc.loop_closure();
   ASSERT_GT(loop.accepted_loops(), 0u);
+  double solve_ms = 0.0;
+  for (const PoseGraphSummary& s : loop.optimizations()) {
+    solve_ms += s.solve_ms;
+  }
+  EXPECT_GT(solve_ms, 0.0);
+  EXPECT_NEAR(optimization_ms, solve_ms, 1e-9);  // the solves, and only they
   bool closes_at_the_start = false;
   for (const LoopCandidate& c : lc.candidates()) {
     if (!c.accepted()) {

@@ -107,6 +107,7 @@ void LoopClosingEstimator::add_keyframe(const pipeline::StepResult& step,
 pipeline::StepResult LoopClosingEstimator::after_filter_step(
     pipeline::StepResult step, const frontend::FrameFeatures& features) {
   const auto t0 = core::now();
+  const std::size_t optimizations_before = loop_.optimizations().size();
   link_ended_processes();
   const bool due =
       !T_world_last_keyframe_ ||
@@ -114,7 +115,16 @@ pipeline::StepResult LoopClosingEstimator::after_filter_step(
   if (due && features.keypoints.size() >= loop_.config().min_matches) {
     add_keyframe(step, features);
   }
-  loop_ms_ += core::ms_since(t0);
+  const double ms = core::ms_since(t0);
+  loop_ms_ += ms;
+  double optimize_ms = 0.0;
+  for (std::size_t i = optimizations_before; i < loop_.optimizations().size(); ++i) {
+    optimize_ms += loop_.optimizations()[i].solve_ms;
+  }
+  // Loop closure's time, the pose graph's solves apart from the rest (keyframes, candidates,
+  // verification): the solves are what a second thread could take.
+  step.ms_per_stage.emplace_back("loop_detection", ms - optimize_ms);
+  step.ms_per_stage.emplace_back("loop_optimization", optimize_ms);
   StepRecord record{std::nullopt, step.timestamp, step.T_world_cam, step.T_world_cam};
   if (!loop_.keyframes().empty()) {
     record.node = loop_.keyframes().size() - 1;
