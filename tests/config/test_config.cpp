@@ -117,6 +117,65 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
             std::string::npos);
 }
 
+TEST(Config, ReadsTheLoopClosureKeysIntoTheirOwnSections) {
+  const Config c = parse_config(
+      "loop:\n  min_matches: 25\n  max_candidates: 0\n  view_angle_rad: 1.2\n"
+      "  keyframes:\n    translation_m: 0.25\n    max_keypoints: 80\n"
+      "  matching:\n    ratio: 0.7\n  ransac:\n    min_inliers: 15\n"
+      "  bootstrap:\n    resamples: 20\n  graph:\n    loop_loss: huber\n"
+      "    max_iterations: 7\n",
+      "l.yaml");
+  const loop::LoopClosureConfig& l = c.method.loop;
+  const loop::LoopClosureConfig defaults;
+  EXPECT_EQ(l.min_matches, 25u);
+  EXPECT_EQ(l.max_candidates, 0u);
+  EXPECT_DOUBLE_EQ(l.view_angle_rad, 1.2);
+  EXPECT_DOUBLE_EQ(l.keyframes.translation_m, 0.25);
+  EXPECT_EQ(l.keyframes.max_keypoints, 80u);
+  EXPECT_DOUBLE_EQ(l.keyframes.rotation_rad, defaults.keyframes.rotation_rad);
+  EXPECT_DOUBLE_EQ(l.match.ratio, 0.7);
+  EXPECT_EQ(l.ransac.min_inliers, 15u);
+  EXPECT_EQ(l.bootstrap.resamples, 20u);
+  EXPECT_EQ(l.graph.loop_loss, loop::RobustLoss::huber);
+  EXPECT_EQ(l.graph.max_iterations, 7);
+  // loop.ransac, loop.matching and loop.bootstrap are the loop closure's own, not VRO's.
+  EXPECT_EQ(l.ransac.inlier_base_m, defaults.ransac.inlier_base_m);
+  EXPECT_EQ(c.method.vro.ransac.min_inliers, frontend::RansacConfig{}.min_inliers);
+  EXPECT_EQ(c.method.vro.matching.ratio, frontend::MatchConfig{}.ratio);
+  EXPECT_EQ(c.method.vro.bootstrap.resamples, frontend::BootstrapConfig{}.resamples);
+  // The dump names them and reads back the same.
+  const std::string dump = dump_config(c);
+  EXPECT_NE(dump.find("loop:"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("loop_loss: huber"), std::string::npos) << dump;
+  EXPECT_EQ(dump_config(parse_config(dump, "d.yaml")), dump);
+  EXPECT_EQ(config_to_json(c)["loop"]["keyframes"]["max_keypoints"], 80);
+}
+
+TEST(Config, BadLoopClosureKeysAreErrorsThatNameTheKey) {
+  const std::string unknown = error_of("loop:\n  min_match: 3\n");
+  EXPECT_NE(unknown.find("'loop.min_match' is not a configuration key"), std::string::npos)
+      << unknown;
+  EXPECT_NE(unknown.find("min_matches"), std::string::npos) << unknown;
+  const std::string nested = error_of("loop:\n  graph:\n    loss_scale: 3\n");
+  EXPECT_NE(nested.find("'loop.graph.loss_scale'"), std::string::npos) << nested;
+  EXPECT_NE(error_of("loop:\n  ransac:\n    min_inliers: 2\n")
+                .find("'loop.ransac.min_inliers' must be in [3, 1000000], got 2"),
+            std::string::npos);
+  EXPECT_NE(error_of("loop:\n  reach_probability: 1\n").find("'loop.reach_probability' must be in"),
+            std::string::npos);
+  EXPECT_NE(error_of("loop:\n  chain_covariance_scale: 0.5\n")
+                .find("'loop.chain_covariance_scale' must be in"),
+            std::string::npos);
+  EXPECT_NE(error_of("loop:\n  keyframes:\n    translation_m: 0\n")
+                .find("'loop.keyframes.translation_m' must be in"),
+            std::string::npos);
+  EXPECT_NE(error_of("loop:\n  graph:\n    loop_loss: tukey\n")
+                .find("'loop.graph.loop_loss' must be one of: none, huber, cauchy (got 'tukey')"),
+            std::string::npos);
+  EXPECT_NE(error_of("loop:\n  keyframes: 3\n").find("'loop.keyframes' must be a mapping"),
+            std::string::npos);
+}
+
 TEST(Config, LoadConfigReadsAFileAndNamesAMissingOne) {
   test::ScratchDir dir("config");
   const auto path = dir.path() / "c.yaml";

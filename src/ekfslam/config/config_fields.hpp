@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -24,11 +25,74 @@ namespace ekfslam::config {
 template <class E>
 using ChoiceNames = std::vector<std::pair<const char*, E>>;
 
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+inline constexpr std::size_t kMaxCount = 1000000;
+
+// Sections that VRO and loop closure both have (each with its own values).
+template <class Visitor>
+void visit_matching(Visitor& v, const char* name, frontend::MatchConfig& m) {
+  v.section(name, [&] {
+    v.number("ratio", m.ratio, 1e-6, 1.0);
+    v.flag("mutual_check", m.mutual_check);
+  });
+}
+
+template <class Visitor>
+void visit_ransac(Visitor& v, const char* name, frontend::RansacConfig& r) {
+  v.section(name, [&] {
+    v.number("inlier_base_m", r.inlier_base_m, 1e-6, 10.0);
+    v.number("inlier_depth_ratio", r.inlier_depth_ratio, 0.0, 1.0);
+    v.number("confidence", r.confidence, 0.5, 0.999999);
+    v.integer("max_iterations", r.max_iterations, std::size_t{1}, kMaxCount);
+    v.integer("min_inliers", r.min_inliers, std::size_t{3}, kMaxCount);
+  });
+}
+
+template <class Visitor>
+void visit_bootstrap(Visitor& v, const char* name, frontend::BootstrapConfig& b) {
+  v.section(name, [&] {
+    v.integer("resamples", b.resamples, std::size_t{10}, kMaxCount);
+    v.number("translation_floor_m", b.translation_floor_m, 1e-9, 10.0);
+    v.number("rotation_floor", b.rotation_floor, 1e-9, 1.0);
+  });
+}
+
+// ekf-fr-lc (loop/loop_config.hpp, docs/loop_closure.md).
+template <class Visitor>
+void visit_loop(Visitor& v, loop::LoopClosureConfig& l) {
+  v.section("loop", [&] {
+    v.section("keyframes", [&] {
+      v.number("translation_m", l.keyframes.translation_m, 1e-6, 1000.0);
+      v.number("rotation_rad", l.keyframes.rotation_rad, 1e-6, std::numbers::pi);
+      v.integer("max_keypoints", l.keyframes.max_keypoints, std::size_t{3}, kMaxCount);
+    });
+    v.integer("min_keyframe_separation", l.min_keyframe_separation, std::size_t{1}, kMaxCount);
+    v.integer("max_candidates", l.max_candidates, std::size_t{0}, kMaxCount);
+    v.integer("candidate_spacing", l.candidate_spacing, std::size_t{0}, kMaxCount);
+    v.number("reach_probability", l.reach_probability, 1e-6, 0.999999);
+    v.number("view_radius_m", l.view_radius_m, 0.0, 1000.0);
+    v.number("view_angle_rad", l.view_angle_rad, 1e-6, std::numbers::pi);
+    v.number("chain_covariance_scale", l.chain_covariance_scale, 1.0, 1e6);
+    visit_matching(v, "matching", l.match);
+    v.integer("min_matches", l.min_matches, std::size_t{3}, kMaxCount);
+    visit_ransac(v, "ransac", l.ransac);
+    v.number("min_inlier_ratio", l.min_inlier_ratio, 0.0, 1.0);
+    visit_bootstrap(v, "bootstrap", l.bootstrap);
+    v.number("nis_probability", l.nis_probability, 1e-6, 0.999999);
+    v.section("graph", [&] {
+      v.choice("loop_loss", l.graph.loop_loss,
+               ChoiceNames<loop::RobustLoss>{{"none", loop::RobustLoss::none},
+                                             {"huber", loop::RobustLoss::huber},
+                                             {"cauchy", loop::RobustLoss::cauchy}});
+      v.number("loop_loss_scale", l.graph.loop_loss_scale, 1e-6, 1e6);
+      v.integer("max_iterations", l.graph.max_iterations, 1, 100000);
+      v.number("function_tolerance", l.graph.function_tolerance, 0.0, 1.0);
+    });
+  });
+}
+
 template <class Visitor>
 void visit_fields(Visitor& v, Config& c) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr std::size_t kMaxCount = 1000000;
-
   v.section("dataset", [&] {
     v.optional_format("format", c.dataset.format);
     v.optional_number("depth_scale", c.dataset.depth_scale, 1e-9, kInf);
@@ -61,27 +125,9 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("range_sigma_ratio", n.range_sigma_ratio, 0.0, 1.0);
   });
 
-  frontend::MatchConfig& m = c.method.vro.matching;
-  v.section("matching", [&] {
-    v.number("ratio", m.ratio, 1e-6, 1.0);
-    v.flag("mutual_check", m.mutual_check);
-  });
-
-  frontend::RansacConfig& r = c.method.vro.ransac;
-  v.section("ransac", [&] {
-    v.number("inlier_base_m", r.inlier_base_m, 1e-6, 10.0);
-    v.number("inlier_depth_ratio", r.inlier_depth_ratio, 0.0, 1.0);
-    v.number("confidence", r.confidence, 0.5, 0.999999);
-    v.integer("max_iterations", r.max_iterations, std::size_t{1}, kMaxCount);
-    v.integer("min_inliers", r.min_inliers, std::size_t{3}, kMaxCount);
-  });
-
-  frontend::BootstrapConfig& b = c.method.vro.bootstrap;
-  v.section("bootstrap", [&] {
-    v.integer("resamples", b.resamples, std::size_t{10}, kMaxCount);
-    v.number("translation_floor_m", b.translation_floor_m, 1e-9, 10.0);
-    v.number("rotation_floor", b.rotation_floor, 1e-9, 1.0);
-  });
+  visit_matching(v, "matching", c.method.vro.matching);
+  visit_ransac(v, "ransac", c.method.vro.ransac);
+  visit_bootstrap(v, "bootstrap", c.method.vro.bootstrap);
 
   v.section("vro", [&] {
     v.choice("fit", c.method.vro.fit,
@@ -161,6 +207,8 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("max_translation_m", bl.max_translation_m, 1e-6, 100.0);
     v.number("max_rotation_deg", bl.max_rotation_deg, 1e-6, 180.0);
   });
+
+  visit_loop(v, c.method.loop);
 
   pipeline::PipelineConfig& p = c.method.pipeline;
   v.section("pipeline", [&] {

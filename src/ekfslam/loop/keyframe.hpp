@@ -11,17 +11,9 @@
 #include "ekfslam/core/pose.hpp"
 #include "ekfslam/core/types.hpp"
 #include "ekfslam/frontend/features.hpp"
+#include "ekfslam/loop/loop_config.hpp"
 
 namespace ekfslam::loop {
-
-struct KeyframeConfig {
-  /// A new keyframe when the camera has moved this far from the last one...
-  double translation_m = 0.1;
-  /// ... or turned this much [rad] (10°: a quarter of the SR4000's 43° horizontal field).
-  double rotation_rad = 0.1745;
-  /// The keypoints kept, strongest detector response first (memory and matching time).
-  std::size_t max_keypoints = 150;
-};
 
 /// Descriptors stored in one byte per value: float rows as lo + scale · byte, one lo and one
 /// scale per keyframe (the range of its values; an error of at most scale / 2 per value).

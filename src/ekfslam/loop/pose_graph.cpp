@@ -86,7 +86,7 @@ double PoseGraph::edge_chi2(std::size_t edge) const {
 }
 
 PoseGraphSummary PoseGraph::optimize(const PoseGraphConfig& config) {
-  require_config(config.loop_loss_scale > 0.0, "loop.graph.loss_scale", "> 0",
+  require_config(config.loop_loss_scale > 0.0, "loop.graph.loop_loss_scale", "> 0",
                  config.loop_loss_scale);
   require_config(config.max_iterations > 0, "loop.graph.max_iterations", "> 0",
                  config.max_iterations);

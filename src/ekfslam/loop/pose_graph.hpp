@@ -11,6 +11,7 @@
 
 #include "ekfslam/core/pose.hpp"
 #include "ekfslam/core/types.hpp"
+#include "ekfslam/loop/loop_config.hpp"
 
 namespace ekfslam::loop {
 
@@ -25,19 +26,6 @@ struct PoseGraphEdge {
   EdgeKind kind = EdgeKind::odometry;
   /// A loop edge gets PoseGraphConfig::loop_loss unless this is false (odometry edges never).
   bool robust = true;
-};
-
-enum class RobustLoss { none, huber, cauchy };
-
-struct PoseGraphConfig {
-  /// The loss on loop edges (odometry edges are never robustified).
-  RobustLoss loop_loss = RobustLoss::cauchy;
-  /// Its scale a on the whitened error norm: the loss is quadratic up to ‖Lᵀe‖ ≈ a. The
-  /// default √χ²₆(0.95) = 3.55 leaves a correct loop edge nearly its full weight.
-  double loop_loss_scale = 3.55;
-  int max_iterations = 100;
-  /// Relative decrease of the cost that ends the solve.
-  double function_tolerance = 1e-10;
 };
 
 struct PoseGraphSummary {

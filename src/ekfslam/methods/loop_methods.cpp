@@ -18,9 +18,8 @@ std::unique_ptr<pipeline::Estimator> make_loop_estimator(const std::string& meth
   if (method != "ekf-fr-lc") {
     return nullptr;
   }
-  // The loop closure's parameters are its defaults (loop/loop_closure.hpp) for now.
-  return std::make_unique<loop::LoopClosingEstimator>(
-      config.vro, config.ekf, loop::LoopClosureConfig{}, T_world_cam0, seed);
+  return std::make_unique<loop::LoopClosingEstimator>(config.vro, config.ekf, config.loop,
+                                                      T_world_cam0, seed);
 }
 
 nlohmann::json write_method_outputs(const pipeline::Estimator& estimator,

@@ -3,6 +3,7 @@
 
 #include "ekfslam/baseline/baseline_config.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
+#include "ekfslam/loop/loop_config.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 
 namespace ekfslam::pipeline {
@@ -21,6 +22,8 @@ struct MethodConfig {
   frontend::VroConfig vro;
   EkfSlamConfig ekf;
   baseline::BaselineConfig baseline;
+  /// ekf-fr-lc only (used when loop closure is built).
+  loop::LoopClosureConfig loop;
   PipelineConfig pipeline;
 };
 
