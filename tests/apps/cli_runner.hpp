@@ -32,6 +32,12 @@ inline CliResult run_cli(const std::string& args) {
   return r;
 }
 
+/// Skips the current test when ekfslam is built without loop closure (no ekf-fr-lc).
+#define EKFSLAM_REQUIRE_LOOP_CLOSURE()                                                \
+  if (!EKFSLAM_WITH_LOOP) {                                                           \
+    GTEST_SKIP() << "ekfslam is built without loop closure (EKFSLAM_BUILD_LOOP=OFF)"; \
+  }
+
 inline bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
 }

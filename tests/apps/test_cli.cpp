@@ -193,6 +193,7 @@ TEST(Cli, RunAcceptsTheBaselines) {
 }
 
 TEST(Cli, RunWithLoopClosureWritesItsFilesAndItsMapFromTheOptimizedPoses) {
+  EKFSLAM_REQUIRE_LOOP_CLOSURE();
   test::ScratchDir dir("cli_run_loop");
   const auto data = dir.path() / "wall";
   test::write_wall_dataset(data, 8);

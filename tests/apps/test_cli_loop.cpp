@@ -38,9 +38,7 @@ nlohmann::json read_json(const std::filesystem::path& file) {
 class CliLoop : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!test::contains(test::run_cli("run --help").output, "ekf-fr-lc")) {
-      GTEST_SKIP() << "ekfslam is built without loop closure (EKFSLAM_BUILD_LOOP=OFF)";
-    }
+    EKFSLAM_REQUIRE_LOOP_CLOSURE();
     test::write_wall_dataset(data_, out_and_back(40));
   }
   test::CliResult run_lc(const std::string& name, const std::string& yaml = "") {
