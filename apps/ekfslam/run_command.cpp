@@ -277,8 +277,8 @@ Subcommand add_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--video", opt->overlay.video,
                   "Overlay video of every step (.mp4 or .avi): the image with the predicted "
-                  "features and search ellipses, the X-Z trajectory and map, the pass ratio "
-                  "and resets");
+                  "features and search ellipses, the X-Z trajectory and map, the pass ratio, "
+                  "resets and accepted loops (ekf-fr-lc)");
   cmd->add_option("--video-codec", opt->overlay.mp4_codec,
                   "Codec of a .mp4: mp4v (MPEG-4, ~3 ms CPU a frame) or avc1 (H.264, ~10x "
                   "the CPU, smaller, plays in browsers); .avi is MJPG")

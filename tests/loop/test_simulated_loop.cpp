@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
@@ -28,11 +30,22 @@ TEST(SimulatedLoop, IndoorSixClosesAtTheStartAndTheOptimizedTrajectoryBeatsEkfFr
   const pipeline::MethodConfig config;  // the defaults `ekfslam run` uses
   LoopClosingEstimator lc(config.vro, config.ekf, LoopClosureConfig{}, truth.front().T_world_cam,
                           0);
+  std::vector<std::pair<std::size_t, std::size_t>> step_loops;  // (earlier, later) per step
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    lc.process(renderer.render(k));
+    for (const std::size_t earlier : lc.process(renderer.render(k)).loops_accepted) {
+      step_loops.push_back({earlier, k});
+    }
   }
   const LoopClosure& loop = lc.loop_closure();
   ASSERT_GT(loop.accepted_loops(), 0u);
+  // Each step names the loops accepted at it (what the overlay draws): the accepted candidates.
+  std::vector<std::pair<std::size_t, std::size_t>> accepted;
+  for (const LoopCandidate& c : lc.candidates()) {
+    if (c.accepted()) {
+      accepted.push_back({c.earlier_step, c.later_step});
+    }
+  }
+  EXPECT_EQ(step_loops, accepted);
   bool closes_at_the_start = false;
   for (const LoopCandidate& c : lc.candidates()) {
     if (!c.accepted()) {

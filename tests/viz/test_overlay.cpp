@@ -175,6 +175,54 @@ TEST_F(OverlayOfAHandMadeStep, TheTrajectoryPanelMarksResetsAndMapFeatures) {
   EXPECT_GT(count(without_reset, kMapFeatureColor), count(no_features, kMapFeatureColor) + 6 * 5);
 }
 
+TEST(RunTrack, RecordsTheLoopsAcceptedBetweenItsSteps) {
+  RunTrack track;
+  pipeline::StepResult step;
+  for (int k = 0; k < 5; ++k) {
+    step.T_world_cam.t = Vec3(0.1 * k, 0.0, 0.0);
+    step.loops_accepted.clear();
+    if (k == 4) {
+      step.loops_accepted = {0, 2, 9};  // 9: a step never added (it is left out)
+    }
+    track.add(step);
+  }
+  EXPECT_EQ(track.loops(), (std::vector<TrackLoop>{{0, 4}, {2, 4}}));
+}
+
+TEST_F(OverlayOfAHandMadeStep, AnAcceptedLoopIsAGreenLineAndALineOfText) {
+  RunTrack track;
+  pipeline::StepResult start = step_;
+  start.T_world_cam.t = Vec3(0.0, 0.0, 0.0);
+  track.add(start);
+  pipeline::StepResult far = step_;
+  far.T_world_cam.t = Vec3(2.0, 0.0, 2.0);
+  track.add(far);
+  pipeline::StepResult back = step_;
+  back.T_world_cam.t = Vec3(0.2, 0.0, 0.1);
+  const cv::Mat without_loop = [&] {
+    RunTrack t = track;
+    t.add(back);
+    return render_overlay(9, back, frame_, t, config_);
+  }();
+  back.loops_accepted = {0};
+  track.add(back);
+  ASSERT_EQ(track.loops().size(), 1u);
+  const cv::Mat with_loop = render_overlay(9, back, frame_, track, config_);
+  const cv::Rect panel(60 * kScale, 0, with_loop.cols - 60 * kScale, with_loop.rows);
+  const auto count = [&](const cv::Mat& canvas) {
+    cv::Mat mask;
+    cv::inRange(canvas(panel), kLoopColor, kLoopColor, mask);
+    return cv::countNonZero(mask);
+  };
+  EXPECT_EQ(count(without_loop), 0);
+  // The text, the legend's mark and the 2-px line between the first and the last position.
+  EXPECT_GT(count(with_loop), 100);
+  const cv::Rect text_line(panel.x, 3 * 20, panel.width, 20);  // the fourth line of figures
+  cv::Mat text_mask;
+  cv::inRange(with_loop(text_line), kLoopColor, kLoopColor, text_mask);
+  EXPECT_GT(cv::countNonZero(text_mask), 20);
+}
+
 TEST(Overlay, VroDrawsItsInliersAndNoEllipses) {
   io::Frame frame = test::flat_frame(60, 40, 50.0, kGrey, 2.0f);
   pipeline::StepResult step;

@@ -112,7 +112,13 @@ pipeline::StepResult LoopClosingEstimator::after_filter_step(
       !T_world_last_keyframe_ ||
       moved_enough(*T_world_last_keyframe_, step.T_world_cam, loop_.config().keyframes);
   if (due && features.keypoints.size() >= loop_.config().min_matches) {
+    const std::size_t examined_before = candidates_.size();
     add_keyframe(step, features);
+    for (std::size_t c = examined_before; c < candidates_.size(); ++c) {
+      if (candidates_[c].accepted()) {
+        step.loops_accepted.push_back(candidates_[c].earlier_step);
+      }
+    }
   }
   loop_ms_ += core::ms_since(t0);
   StepRecord record{std::nullopt, step.timestamp, step.T_world_cam, step.T_world_cam};

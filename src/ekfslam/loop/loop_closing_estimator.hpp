@@ -29,7 +29,8 @@ class LoopClosingEstimator : public pipeline::Estimator {
   std::string name() const override { return "ekf-fr-lc"; }
   /// The frame's features are extracted here (the extractor VRO would use, same
   /// configuration, so the filter sees the same features) and handed to the filter's
-  /// process_features; a keyframe keeps a copy of the strongest of them.
+  /// process_features; a keyframe keeps a copy of the strongest of them. The step's
+  /// loops_accepted names the earlier steps of the loops accepted at it.
   pipeline::StepResult process(const io::Frame& frame) override;
   /// The filter's map, corrected like the pose.
   std::vector<pipeline::MapFeature> map() const override;

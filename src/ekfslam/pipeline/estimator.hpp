@@ -120,6 +120,9 @@ struct StepResult {
   std::vector<Vec2> vro_inlier_pixels;
   /// EKF methods only.
   std::optional<FilterDiagnostics> filter;
+  /// Loop-closing methods only (ekf-fr-lc): for each loop accepted at this step, the index
+  /// (0-based, over the processed steps of the run) of the earlier step it closes on.
+  std::vector<std::size_t> loops_accepted;
 
   double total_ms() const;
   /// The frame repeated the reference exactly (VroStatus::frozen_frame): no new measurement,

@@ -17,6 +17,8 @@ inline const cv::Scalar kOutlierColor{0, 215, 255};  // amber
 /// Map features in the trajectory panel, and VRO inliers of `vro` (red, as inliers).
 inline const cv::Scalar kMapFeatureColor{0, 0, 255};
 inline const cv::Scalar kResetColor{0, 140, 255};  // orange
+/// An accepted loop (ekf-fr-lc): the line between its two steps' positions.
+inline const cv::Scalar kLoopColor{40, 160, 40};  // green
 inline const cv::Scalar kTextColor{20, 20, 20};
 inline const cv::Scalar kBackgroundColor{255, 255, 255};
 inline const cv::Scalar kGridColor{225, 225, 225};

@@ -131,6 +131,8 @@ void draw_key(cv::Mat& panel, int baseline, const std::vector<LegendEntry>& entr
   for (const LegendEntry& e : entries) {
     if (e.mark == LegendMark::circle) {
       cv::circle(panel, {x + 4, baseline - 4}, 5, e.color, 1, cv::LINE_AA);
+    } else if (e.mark == LegendMark::line) {
+      cv::line(panel, {x - 1, baseline - 4}, {x + 9, baseline - 4}, e.color, 2);
     } else {
       draw_plus(panel, {x + 4.0, baseline - 4.0}, 4, e.color);
     }
@@ -165,6 +167,8 @@ void draw_figures(cv::Mat& panel, std::size_t frame_index, const pipeline::StepR
     line("RESET (" + step.filter->reset_reason + ")", kResetColor, 2);
   } else if (step.vro_failed) {
     line("VRO failed: " + step.vro_status, kResetColor, 2);
+  } else if (!step.loops_accepted.empty()) {
+    line(formatted("LOOP ACCEPTED (%zu so far)", track.loops().size()), kLoopColor, 2);
   } else {
     line("");
   }
@@ -175,9 +179,12 @@ void draw_figures(cv::Mat& panel, std::size_t frame_index, const pipeline::StepR
               {"HII", kHighInnovationInlierColor, LegendMark::plus},
               {"outlier", kOutlierColor, LegendMark::plus}});
     y += kLineHeight;
-    draw_key(panel, y,
-             {{"map feature", kMapFeatureColor, LegendMark::plus},
-              {"reset", kResetColor, LegendMark::circle}});
+    std::vector<LegendEntry> marks = {{"map feature", kMapFeatureColor, LegendMark::plus},
+                                      {"reset", kResetColor, LegendMark::circle}};
+    if (!track.loops().empty()) {
+      marks.push_back({"loop", kLoopColor, LegendMark::line});
+    }
+    draw_key(panel, y, marks);
   } else {
     draw_key(panel, y, {{"VRO inlier", kMapFeatureColor, LegendMark::plus}});
   }
@@ -207,6 +214,10 @@ void draw_trajectory(cv::Mat& panel, const cv::Rect& area, const pipeline::StepR
   const cv::Point2d origin(plot.inner().x, plot.inner().y);
   for (const Vec2& f : features) {
     draw_plus(inside, plot.to_canvas(f) - origin, 3, kMapFeatureColor);
+  }
+  for (const TrackLoop& loop : track.loops()) {
+    cv::line(inside, plot.to_canvas(path[loop.earlier]) - origin,
+             plot.to_canvas(path[loop.later]) - origin, kLoopColor, 2);
   }
   for (const std::size_t i : track.resets()) {
     const cv::Point2d c = plot.to_canvas(path[i]) - origin;
@@ -243,6 +254,12 @@ void RunTrack::add(const pipeline::StepResult& step) {
     resets_.push_back(positions_.size());
   }
   positions_.push_back(step.T_world_cam.t);
+  const std::size_t later = positions_.size() - 1;
+  for (const std::size_t earlier : step.loops_accepted) {
+    if (earlier < later) {
+      loops_.push_back({earlier, later});
+    }
+  }
 }
 
 cv::Mat render_overlay(std::size_t frame_index, const pipeline::StepResult& step,

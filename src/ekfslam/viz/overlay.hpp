@@ -4,7 +4,9 @@
 // ellipse (S_k|k−1 at the χ²₂ gate of the ICM search, filter/individual_compatibility.hpp):
 // blue unmatched, red LII, pink HII, amber an ICM rejected as an outlier; on the right the
 // camera trajectory in the X–Z plane with the map features as red '+', the frame number,
-// the filter's figures, the pass ratio of the consistency test and a mark at every reset.
+// the filter's figures, the pass ratio of the consistency test and a mark at every reset;
+// for a loop-closing method (ekf-fr-lc) a green line between the two positions of every loop
+// accepted so far, and "LOOP ACCEPTED" at the step that accepted one.
 // For `vro` (no map) the VRO inliers are drawn instead of features.
 
 #include <opencv2/core/mat.hpp>
@@ -33,18 +35,30 @@ struct OverlayConfig {
 /// Throws ConfigError naming the field when a value is out of range.
 void validate(const OverlayConfig& config);
 
-/// The camera path of a run so far and the steps at which the filter was reset.
+/// An accepted loop: indices into RunTrack::positions() of its two steps.
+struct TrackLoop {
+  std::size_t earlier = 0;
+  std::size_t later = 0;
+  bool operator==(const TrackLoop&) const = default;
+};
+
+/// The camera path of a run so far, the steps at which the filter was reset and the loops
+/// accepted. Every processed step of the run is added, in order, so that a position's index
+/// is its step's (StepResult::loops_accepted counts steps so).
 class RunTrack {
  public:
-  /// Appends the step's camera position; marks it when the step reset the filter.
+  /// Appends the step's camera position; marks it when the step reset the filter, and
+  /// records each loop it accepted (one whose earlier step was never added is left out).
   void add(const pipeline::StepResult& step);
   const std::vector<Vec3>& positions() const { return positions_; }
   /// Indices into positions() of the steps that reset the filter.
   const std::vector<std::size_t>& resets() const { return resets_; }
+  const std::vector<TrackLoop>& loops() const { return loops_; }
 
  private:
   std::vector<Vec3> positions_;
   std::vector<std::size_t> resets_;
+  std::vector<TrackLoop> loops_;
 };
 
 /// The view of one step: `step` is the result of `frame` (number `frame_index`), `track`
