@@ -1,4 +1,4 @@
-// ekf-fr-lc from the command line: its `loop:` keys reach the estimator, and the report
+// ekf-fr-lc from the command line: its `loop:` keys reach the estimator, and `ekfslam report`
 // shows its accepted loops. The sequence goes along the wall and back over the same path,
 // so that its last keyframes see what its first ones saw: a loop the defaults accept.
 
@@ -73,6 +73,17 @@ TEST_F(CliLoop, ALoopKeyReachesTheEstimator) {
   EXPECT_EQ(bad.exit_code, 1) << bad.output;
   EXPECT_TRUE(contains(bad.output, "'loop.graph.loop_loss' must be one of: none, huber, cauchy"))
       << bad.output;
+
+  // The report of the run shows its loops: the section, the table, the lines on the plots.
+  const auto html_file = dir_.path() / "report.html";
+  const test::CliResult report = test::run_cli("report " + (dir_.path() / "defaults").string() +
+                                               " --out " + html_file.string());
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  std::ifstream in(html_file);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(html, "<section id=\"loops\">")) << html;
+  EXPECT_TRUE(contains(html, "<th>earlier frame</th>")) << html;
+  EXPECT_TRUE(contains(html, ">loops · ekf-fr-lc</text>")) << html;
 }
 
 }  // namespace

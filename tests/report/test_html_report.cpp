@@ -48,7 +48,7 @@ TEST_F(ReportOnWall, RunFoldersNameTheirDatasetAndGroundTruth) {
 TEST_F(ReportOnWall, HasEverySectionAndAPlotOfEach) {
   const std::string html = build_report(runs_->run_dirs());
   for (const char* id :
-       {"summary", "trajectories", "error", "nees", "consistency", "nis", "timing"}) {
+       {"summary", "trajectories", "error", "nees", "consistency", "nis", "loops", "timing"}) {
     EXPECT_TRUE(contains(html, std::string("<section id=\"") + id + "\">")) << id;
   }
   // trajectories 2, error 1, NEES 1, consistency timeline 2 and NIS 1 (ekf-fr only), timing 2
@@ -120,6 +120,69 @@ TEST_F(ReportOnWall, AGoneGroundTruthIsANoteNotAnError) {
   const std::string html = build_report({dir});
   EXPECT_TRUE(contains(html, "nowhere"));
   EXPECT_TRUE(contains(html, "(loop)"));  // EPEN of the estimate alone
+}
+
+TEST_F(ReportOnWall, ARunThatClosesLoopsHasTheirSectionAndTheirLinesOnThePlots) {
+  EXPECT_TRUE(contains(build_report(runs_->run_dirs()), "No run closes loops"));
+  // ekf-fr's run folder as a loop-closing run's: its loops.jsonl, one loop accepted.
+  const auto lc = runs_->scratch() / "lc" / "ekf-fr-lc";
+  std::filesystem::create_directories(lc.parent_path());
+  std::filesystem::copy(runs_->run_dirs()[2], lc, std::filesystem::copy_options::recursive);
+  nlohmann::json summary = nlohmann::json::parse(read_text_file(lc / "summary.json"));
+  summary["method"] = "ekf-fr-lc";
+  std::ofstream(lc / "summary.json") << summary.dump();
+  const auto candidate = [](int earlier, int later, const char* reason, int inliers) {
+    return nlohmann::json{{"earlier", 0},
+                          {"later", 1},
+                          {"earlier_step", earlier},
+                          {"later_step", later},
+                          {"reach_d2", 1.0},
+                          {"matches", 40},
+                          {"inliers", inliers},
+                          {"inlier_rms_m", 0.012},
+                          {"nis", 3.25},
+                          {"accepted", std::string(reason) == "accepted"},
+                          {"reason", reason}}
+        .dump();
+  };
+  std::ofstream(lc / "loops.jsonl") << candidate(2, 25, "accepted", 33) << "\n"
+                                    << candidate(3, 25, "too_few_matches", 0) << "\n"
+                                    << candidate(4, 26, "nis", 21) << "\n"
+                                    << candidate(2, 999, "accepted", 30) << "\n";  // no pose
+  const RunRecord run = read_run(lc);
+  ASSERT_TRUE(run.loops.has_value());
+  ASSERT_EQ(run.loops->size(), 4u);
+  EXPECT_EQ((*run.loops)[2].reason, "nis");
+  EXPECT_EQ((*run.loops)[0].inliers, 33u);
+  EXPECT_FALSE(read_run(runs_->run_dirs()[2]).loops.has_value());
+  // What the trajectory plots draw: a segment per accepted loop that has both poses.
+  const auto segments = accepted_loop_positions(run);
+  ASSERT_EQ(segments.size(), 1u);
+  EXPECT_EQ(segments[0].first, run.trajectory[2].T_world_cam.t);
+  EXPECT_EQ(segments[0].second, run.trajectory[25].T_world_cam.t);
+
+  const std::string html = build_report({runs_->run_dirs()[0], lc});
+  EXPECT_FALSE(contains(html, "No run closes loops"));
+  EXPECT_EQ(count_occurrences(html, ">loops · ekf-fr-lc</text>"), 2u);  // both views' legends
+  // The outcomes: 4 candidates, 2 accepted, 1 too few matches, 0 ransac, ..., 1 NIS.
+  EXPECT_TRUE(contains(html,
+                       "<td>4</td><td>2</td><td>1</td><td>0</td><td>0</td><td>0</td>"
+                       "<td>1</td></tr>"))
+      << html;
+  // The accepted loops by frame (the wall's steps are its frames), 1.2 cm RMS, NIS 3.25.
+  EXPECT_TRUE(contains(html,
+                       "<td>2</td><td>25</td><td>40</td><td>33</td><td>1.2</td>"
+                       "<td>3.25</td></tr>"))
+      << html;
+  EXPECT_TRUE(contains(html, "<td>2</td><td>–</td><td>40</td><td>30</td>")) << html;
+
+  std::ofstream(lc / "loops.jsonl") << "{\"earlier_step\": 1}\n";
+  try {
+    read_run(lc);
+    FAIL() << "no error for a malformed loops.jsonl";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "loops.jsonl:1")) << e.what();
+  }
 }
 
 TEST_F(ReportOnWall, WritesTheFile) {

@@ -76,13 +76,15 @@ std::string build_report(const std::vector<std::filesystem::path>& run_dirs,
       "</p>\n<nav><a href=\"#summary\">Summary</a><a href=\"#trajectories\">Trajectories</a>"
       "<a href=\"#error\">Error over time</a><a href=\"#nees\">NEES</a>"
       "<a href=\"#consistency\">Consistency test</a>"
-      "<a href=\"#nis\">NIS</a><a href=\"#timing\">Timing</a></nav>\n";
+      "<a href=\"#nis\">NIS</a><a href=\"#loops\">Loop closure</a>"
+      "<a href=\"#timing\">Timing</a></nav>\n";
   html += summary_section(runs);
   html += trajectory_section(runs);
   html += error_section(runs);
   html += nees_section(runs);
   html += consistency_section(runs);
   html += nis_section(runs);
+  html += loop_section(runs);
   html += timing_section(runs);
   return html + "</body>\n</html>\n";
 }

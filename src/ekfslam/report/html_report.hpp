@@ -1,7 +1,8 @@
 #pragma once
 // The HTML report of one or more runs (`ekfslam report`): one self-contained file with the
-// summary table, trajectories, error over time, the consistency timeline, the NIS
-// histogram and the timing, all as inline SVG. No network access, no script libraries:
+// summary table, trajectories (with the accepted loops), error over time, the consistency
+// timeline, the NIS histogram, the loop closure's candidates and the timing, the figures as
+// inline SVG. No network access, no script libraries:
 // a Content-Security-Policy forbids every external resource, and one inline script only
 // marks the page (data-page-errors on <html>) if anything fails, for the browser test.
 

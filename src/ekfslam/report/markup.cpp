@@ -41,6 +41,14 @@ std::string format_fixed(double value, int decimals, std::string_view missing) {
   return text;
 }
 
+std::string cell(const std::string& html) {
+  return "<td>" + html + "</td>";
+}
+
+std::string swatch(const std::string& colour) {
+  return "<span class=\"swatch\" style=\"background:" + escape_xml(colour) + "\"></span>";
+}
+
 std::string html_figure(const std::string& svg, const std::string& caption_html) {
   return "<figure>\n" + svg + "<figcaption>" + caption_html + "</figcaption>\n</figure>\n";
 }

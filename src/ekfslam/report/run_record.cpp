@@ -42,7 +42,10 @@ RunStep parse_step(const nlohmann::json& j) {
   return step;
 }
 
-void read_log(const fs::path& file, RunRecord& run) {
+// Calls parse(json) for every non-empty line of a JSON-lines file; `what` names its lines
+// in the error.
+template <class Parse>
+void read_json_lines(const fs::path& file, const char* what, Parse parse) {
   std::ifstream in(file);
   if (!in) {
     throw InputError("cannot read '" + file.string() +
@@ -54,20 +57,51 @@ void read_log(const fs::path& file, RunRecord& run) {
       continue;
     }
     try {
-      const nlohmann::json j = nlohmann::json::parse(line);
-      if (j.contains("frame_error")) {
-        ++run.frame_errors;
-      } else {
-        run.steps.push_back(parse_step(j));
-      }
+      parse(nlohmann::json::parse(line));
     } catch (const nlohmann::json::exception& e) {
-      throw InputError(file.string() + ":" + std::to_string(number) +
-                       ": not a log line of `ekfslam run`: " + e.what());
+      throw InputError(file.string() + ":" + std::to_string(number) + ": not " + what + ": " +
+                       e.what());
     }
   }
 }
 
+void read_log(const fs::path& file, RunRecord& run) {
+  read_json_lines(file, "a log line of `ekfslam run`", [&](const nlohmann::json& j) {
+    if (j.contains("frame_error")) {
+      ++run.frame_errors;
+    } else {
+      run.steps.push_back(parse_step(j));
+    }
+  });
+}
+
+std::vector<LoopRecord> read_loops(const fs::path& file) {
+  std::vector<LoopRecord> loops;
+  read_json_lines(file, "a loop candidate of ekf-fr-lc", [&](const nlohmann::json& j) {
+    loops.push_back({j.at("earlier_step").get<std::size_t>(), j.at("later_step").get<std::size_t>(),
+                     j.at("matches").get<std::size_t>(), j.at("inliers").get<std::size_t>(),
+                     j.at("inlier_rms_m").get<double>(), j.at("nis").get<double>(),
+                     j.at("accepted").get<bool>(), j.at("reason").get<std::string>()});
+  });
+  return loops;
+}
+
 }  // namespace
+
+std::vector<std::pair<Vec3, Vec3>> accepted_loop_positions(const RunRecord& run) {
+  std::vector<std::pair<Vec3, Vec3>> out;
+  if (!run.loops) {
+    return out;
+  }
+  for (const LoopRecord& loop : *run.loops) {
+    if (loop.accepted && loop.earlier_step < run.trajectory.size() &&
+        loop.later_step < run.trajectory.size()) {
+      out.push_back({run.trajectory[loop.earlier_step].T_world_cam.t,
+                     run.trajectory[loop.later_step].T_world_cam.t});
+    }
+  }
+  return out;
+}
 
 bool RunRecord::has_filter() const {
   return std::any_of(steps.begin(), steps.end(), [](const RunStep& s) { return s.has_filter; });
@@ -91,6 +125,9 @@ RunRecord read_run(const fs::path& dir, const std::optional<fs::path>& ground_tr
   run.trajectory = io::read_tum_trajectory(dir / "trajectory.txt");
   if (fs::is_regular_file(dir / "pose_covariance.txt", ec)) {
     run.pose_covariances = io::read_pose_covariances(dir / "pose_covariance.txt");
+  }
+  if (fs::is_regular_file(dir / "loops.jsonl", ec)) {
+    run.loops = read_loops(dir / "loops.jsonl");
   }
 
   if (ground_truth_file) {

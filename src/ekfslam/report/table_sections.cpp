@@ -29,14 +29,6 @@ double json_number(const nlohmann::json& j, const char* key) {
                                           : std::numeric_limits<double>::quiet_NaN();
 }
 
-std::string cell(const std::string& html) {
-  return "<td>" + html + "</td>";
-}
-
-std::string swatch(const std::string& colour) {
-  return "<span class=\"swatch\" style=\"background:" + escape_xml(colour) + "\"></span>";
-}
-
 std::string count_cell(const nlohmann::json& summary, const char* key) {
   return cell(format_fixed(json_number(summary, key), 0));
 }

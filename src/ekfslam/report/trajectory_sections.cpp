@@ -30,6 +30,20 @@ std::vector<PlotPoint> project(const io::Trajectory& trajectory, const Projectio
   return points;
 }
 
+// A segment between the two positions of every accepted loop, broken by a non-finite point.
+std::vector<PlotPoint> loop_segments(const RunRecord& run, const Projection& to_plane) {
+  constexpr double kBreak = std::numeric_limits<double>::quiet_NaN();
+  std::vector<PlotPoint> points;
+  for (const auto& [earlier, later] : accepted_loop_positions(run)) {
+    if (!points.empty()) {
+      points.push_back({kBreak, kBreak});
+    }
+    points.push_back(to_plane(earlier));
+    points.push_back(to_plane(later));
+  }
+  return points;
+}
+
 // Each ground truth once (runs of the same dataset share it), with its label.
 std::vector<std::pair<std::string, const io::Trajectory*>> distinct_ground_truths(
     const ReportRuns& runs) {
@@ -67,6 +81,12 @@ std::string view_figure(const ReportRuns& runs, const std::string& title,
   for (const ReportRun& run : runs.runs) {
     plot.add_line(run.label, project(run.record.trajectory, to_plane), run.colour);
   }
+  for (const ReportRun& run : runs.runs) {
+    std::vector<PlotPoint> segments = loop_segments(run.record, to_plane);
+    if (!segments.empty()) {
+      plot.add_line("loops · " + run.label, std::move(segments), run.colour, LineStyle::dashed);
+    }
+  }
   std::vector<PlotPoint> starts;
   for (const ReportRun& run : runs.runs) {
     if (!run.record.trajectory.empty()) {
@@ -89,7 +109,8 @@ std::string trajectory_section(const ReportRuns& runs) {
                   }),
       "Camera positions in the world frame seen from above (X right, Z forward), as "
       "estimated: each run starts at the ground-truth pose of its first frame and is not "
-      "aligned. Ground truth dashed.");
+      "aligned. Ground truth dashed; a run's accepted loops (ekf-fr-lc) dashed in its colour, "
+      "from the earlier to the later position of each.");
   html += html_figure(
       view_figure(runs, "Side view (Z–Y)", "Z [m]", "−Y [m]",
                   [](const Vec3& p) {
