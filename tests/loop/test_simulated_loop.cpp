@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "ekfslam/core/quaternion.hpp"
 #include "ekfslam/eval/trajectory_metrics.hpp"
@@ -30,6 +32,7 @@ TEST(SimulatedLoop, IndoorSixClosesAtTheStartAndTheOptimizedTrajectoryBeatsEkfFr
   LoopClosingEstimator lc(config.vro, config.ekf, LoopClosureConfig{}, truth.front().T_world_cam,
                           0);
   double optimization_ms = 0.0;  // the steps' loop_optimization stage, summed
+  std::vector<std::pair<std::size_t, std::size_t>> step_loops;  // (earlier, later) per step
   for (std::size_t k = 0; k < truth.size(); ++k) {
     const pipeline::StepResult step = lc.process(renderer.render(k));
     const auto stage_ms = [&](const char* name) {
@@ -40,6 +43,9 @@ TEST(SimulatedLoop, IndoorSixClosesAtTheStartAndTheOptimizedTrajectoryBeatsEkfFr
     ASSERT_GE(stage_ms("loop_detection"), 0.0) << k;
     ASSERT_GE(stage_ms("loop_optimization"), 0.0) << k;
     optimization_ms += stage_ms("loop_optimization");
+    for (const std::size_t earlier : step.loops_accepted) {
+      step_loops.push_back({earlier, k});
+    }
   }
   const LoopClosure& loop = lc.loop_closure();
   ASSERT_GT(loop.accepted_loops(), 0u);
@@ -49,6 +55,14 @@ TEST(SimulatedLoop, IndoorSixClosesAtTheStartAndTheOptimizedTrajectoryBeatsEkfFr
   }
   EXPECT_GT(solve_ms, 0.0);
   EXPECT_NEAR(optimization_ms, solve_ms, 1e-9);  // the solves, and only they
+  // Each step names the loops accepted at it (what the overlay draws): the accepted candidates.
+  std::vector<std::pair<std::size_t, std::size_t>> accepted;
+  for (const LoopCandidate& c : lc.candidates()) {
+    if (c.accepted()) {
+      accepted.push_back({c.earlier_step, c.later_step});
+    }
+  }
+  EXPECT_EQ(step_loops, accepted);
   bool closes_at_the_start = false;
   for (const LoopCandidate& c : lc.candidates()) {
     if (!c.accepted()) {
