@@ -178,6 +178,21 @@ TEST(Config, BadLoopClosureKeysAreErrorsThatNameTheKey) {
             std::string::npos);
   EXPECT_NE(error_of("loop:\n  keyframes: 3\n").find("'loop.keyframes' must be a mapping"),
             std::string::npos);
+  EXPECT_NE(error_of("loop:\n  max_loops_per_keyframe: 0\n")
+                .find("'loop.max_loops_per_keyframe' must be in"),
+            std::string::npos);
+  EXPECT_NE(error_of("loop:\n  solve_probability: 1\n").find("'loop.solve_probability' must be in"),
+            std::string::npos);
+  EXPECT_NE(error_of("loop:\n  release_revisits: 2\n").find("loop.release_revisits"),
+            std::string::npos);
+  const loop::LoopClosureConfig l =
+      parse_config(
+          "loop:\n  max_loops_per_keyframe: 4\n  solve_probability: 0\n  release_revisits: false\n",
+          "l.yaml")
+          .method.loop;
+  EXPECT_EQ(l.max_loops_per_keyframe, 4u);
+  EXPECT_EQ(l.solve_probability, 0.0);
+  EXPECT_FALSE(l.release_revisits);
 }
 
 TEST(Config, LoadConfigReadsAFileAndNamesAMissingOne) {

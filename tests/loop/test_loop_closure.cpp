@@ -9,6 +9,7 @@
 
 #include <map>
 #include <numbers>
+#include <set>
 
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/pose_error.hpp"
@@ -157,6 +158,53 @@ TEST(LoopClosure, ASecondLapKeepsOneKeyframePerPlaceAndStillClosesLoops) {
   EXPECT_GE(released.loop.accepted_loops(), 8u);
   const std::size_t last = s.true_poses.size() - 1;
   EXPECT_LT((released.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
+}
+
+TEST(LoopClosure, TheGraphIsSolvedOnlyWhenALoopDisagreesWithItBeyondTheLoopsNoise) {
+  // Two laps, each link's noise (5 mm, 0.002 rad) below the loops' floors (1 cm, 0.005 rad):
+  // the first closure disagrees with the chain's lap of drift, most of the second lap's loops
+  // agree with the solved graph.
+  std::vector<core::Pose> anchors = circle_anchors(16, 5.0);
+  anchors.pop_back();
+  const std::vector<core::Pose> lap = anchors;
+  anchors.insert(anchors.end(), lap.begin(), lap.end());
+  anchors.push_back(lap.front());
+  core::RandomSource rng(5);
+  const test::Landmarks landmarks =
+      test::random_landmarks(600, Vec3(-7, -1, -7), Vec3(7, 1, 7), rng);
+  const test::KeyframeSequence s =
+      test::keyframe_sequence(anchors, landmarks, 0.005, 0.002, 3.0, rng);
+  LoopClosureConfig always;
+  always.solve_probability = 0.0;
+  const LoopRun every = run_keyframes(s, always);
+  const LoopRun gated = run_keyframes(s);
+  std::set<std::size_t> with_loops;   // keyframes with an accepted loop
+  std::set<std::size_t> disagreeing;  // ... one of them beyond the loop's own noise
+  const double gate = core::chi_square_quantile(LoopClosureConfig{}.solve_probability, 6.0);
+  for (const LoopCandidate& c : gated.candidates) {
+    if (c.accepted()) {
+      with_loops.insert(c.later);
+      if (c.graph_nis >= gate) {
+        disagreeing.insert(c.later);
+      }
+    }
+  }
+  EXPECT_EQ(every.loop.optimizations().size(), every.loop.accepted_loops() > 0 ? [&] {
+    std::set<std::size_t> k;
+    for (const LoopCandidate& c : every.candidates) {
+      if (c.accepted()) {
+        k.insert(c.later);
+      }
+    }
+    return k.size();
+  }() : 0u);
+  EXPECT_EQ(gated.loop.optimizations().size(), disagreeing.size());
+  EXPECT_LT(gated.loop.optimizations().size(), with_loops.size());  // solves were saved
+  EXPECT_GE(gated.loop.optimizations().size(), 1u);
+  // The skipped loops' edges are in the graph, and the result is as good.
+  const std::size_t last = s.true_poses.size() - 1;
+  EXPECT_LT((gated.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
+  EXPECT_LT((every.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
 }
 
 TEST(LoopClosure, TwoIdenticalRoomsAreNotTakenForOne) {

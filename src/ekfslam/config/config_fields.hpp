@@ -68,6 +68,7 @@ void visit_loop(Visitor& v, loop::LoopClosureConfig& l) {
     });
     v.integer("min_keyframe_separation", l.min_keyframe_separation, std::size_t{1}, kMaxCount);
     v.integer("max_candidates", l.max_candidates, std::size_t{0}, kMaxCount);
+    v.integer("max_loops_per_keyframe", l.max_loops_per_keyframe, std::size_t{1}, kMaxCount);
     v.integer("candidate_spacing", l.candidate_spacing, std::size_t{0}, kMaxCount);
     v.number("reach_probability", l.reach_probability, 1e-6, 0.999999);
     v.number("view_radius_m", l.view_radius_m, 0.0, 1000.0);
@@ -80,6 +81,7 @@ void visit_loop(Visitor& v, loop::LoopClosureConfig& l) {
     v.number("min_inlier_ratio", l.min_inlier_ratio, 0.0, 1.0);
     visit_bootstrap(v, "bootstrap", l.bootstrap);
     v.number("nis_probability", l.nis_probability, 1e-6, 0.999999);
+    v.number("solve_probability", l.solve_probability, 0.0, 0.999999);
     v.section("graph", [&] {
       v.choice("loop_loss", l.graph.loop_loss,
                ChoiceNames<loop::RobustLoss>{{"none", loop::RobustLoss::none},

@@ -67,6 +67,13 @@ LoopClosure::LoopClosure(const LoopClosureConfig& config, std::uint64_t seed)
                  static_cast<double>(config_.keyframes.max_keypoints));
   reach_gate_ = core::chi_square_quantile(config_.reach_probability, 3.0);
   nis_gate_ = core::chi_square_quantile(config_.nis_probability, 6.0);
+  require_config(config_.max_loops_per_keyframe >= 1, "loop.max_loops_per_keyframe", ">= 1",
+                 static_cast<double>(config_.max_loops_per_keyframe));
+  require_config(config_.solve_probability >= 0.0 && config_.solve_probability < 1.0,
+                 "loop.solve_probability", "in [0, 1)", config_.solve_probability);
+  solve_gate_ = config_.solve_probability > 0.0
+                    ? core::chi_square_quantile(config_.solve_probability, 6.0)
+                    : 0.0;
 }
 
 core::Pose LoopClosure::correction() const {
@@ -98,16 +105,22 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
   keyframes_.push_back(std::move(keyframe));
 
   std::vector<LoopCandidate> candidates;
-  const std::size_t edges_before = graph_.edges().size();
+  bool solve = false;
+  std::size_t accepted_here = 0;
   for (const Reachable& r : reachable_keyframes()) {
+    if (accepted_here == config_.max_loops_per_keyframe) {
+      break;
+    }
     LoopCandidate c = test_candidate(r);
     if (c.accepted()) {  // test_candidate added its loop edge
       ++accepted_;
+      ++accepted_here;
+      solve = solve || !(c.graph_nis < solve_gate_);
     }
     candidates.push_back(c);
   }
-  if (graph_.edges().size() > edges_before) {
-    optimize(edges_before);
+  if (solve) {
+    optimize();
   }
   release_if_revisit(candidates);
   return candidates;
@@ -245,6 +258,7 @@ LoopCandidate LoopClosure::test_candidate(const Reachable& r) {
       core::compose(core::inverse(graph_.pose(earlier.id)), graph_.pose(later.id));
   const Vec6 e = core::minimal_pose_error(ransac.T_dst_src, T_predicted);
   c.nis = mahalanobis2<6>(e, r.C_chain + C_loop);
+  c.graph_nis = mahalanobis2<6>(e, C_loop);
   if (!(c.nis < nis_gate_)) {
     c.outcome = CandidateOutcome::nis;
     return c;
@@ -255,12 +269,15 @@ LoopCandidate LoopClosure::test_candidate(const Reachable& r) {
   return c;
 }
 
-void LoopClosure::optimize(std::size_t edges_before) {
+void LoopClosure::optimize() {
+  const std::size_t edges_before = unsolved_edges_from_;
+  unsolved_edges_from_ = graph_.edges().size();
   // Two solves. A robust loss judges a loop by its own tight covariance, so from the drifted
   // graph a correct loop looks like an outlier and Cauchy's weight would freeze it. The new
   // loops passed the NIS gate against the graph's prediction: the first solve takes them at
   // full weight (the earlier loops robust), the second makes every loop robust again from
-  // there, so a loop that disagrees with the others loses its weight.
+  // there, so a loop that disagrees with the others loses its weight. (The new loops: those
+  // since the last solve, the ones that waited for it included.)
   for (std::size_t e = edges_before; e < graph_.edges().size(); ++e) {
     graph_.set_edge_robust(e, false);
   }

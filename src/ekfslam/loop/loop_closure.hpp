@@ -47,6 +47,9 @@ struct LoopCandidate {
   std::size_t inliers = 0;
   double inlier_rms_m = 0.0;
   double nis = 0.0;
+  /// eᵀ Σ_loop⁻¹ e: the graph's prediction against the loop's own covariance (when verified;
+  /// LoopClosureConfig::solve_probability).
+  double graph_nis = 0.0;
   CandidateOutcome outcome = CandidateOutcome::too_few_matches;
   core::Pose T_earlier_later;  ///< the verified relative pose of the cameras (when verified)
   bool accepted() const { return outcome == CandidateOutcome::accepted; }
@@ -91,7 +94,8 @@ class LoopClosure {
   /// The earlier keyframes that pass the reachability gate, most reachable first.
   std::vector<Reachable> reachable_keyframes();
   LoopCandidate test_candidate(const Reachable& r);
-  void optimize(std::size_t edges_before);
+  /// Solves the graph, the edges from unsolved_edges_from_ on taken as new (see optimize()).
+  void optimize();
   /// Releases the newest keyframe's keypoints when one of its accepted `candidates` shows it
   /// at an earlier keyframe's place (LoopClosureConfig::release_revisits).
   void release_if_revisit(const std::vector<LoopCandidate>& candidates);
@@ -108,6 +112,8 @@ class LoopClosure {
   std::size_t released_ = 0;
   double reach_gate_ = 0.0;
   double nis_gate_ = 0.0;
+  double solve_gate_ = 0.0;
+  std::size_t unsolved_edges_from_ = 0;  ///< the first edge no solve has seen yet
 };
 
 }  // namespace ekfslam::loop

@@ -44,6 +44,12 @@ struct LoopClosureConfig {
   /// from those chosen before it: the most reachable are the neighbours of one another along
   /// the chain (one pass through a place), and the cap must not be spent on one pass.
   std::size_t max_candidates = 20;
+  /// The candidates of a keyframe are tested, most reachable first, until this many loops are
+  /// accepted: the loops of one keyframe share its keypoints' errors (they are not
+  /// independent constraints), and in a place visited again and again each would add an edge
+  /// to every earlier pass. 1 measured as accurate as 3 and unlimited, with the fewest loops
+  /// the truth puts far off (docs/loop_closure.md, "Lap after lap").
+  std::size_t max_loops_per_keyframe = 1;
   std::size_t candidate_spacing = 2;
   /// The reachability gate: χ²₃(reach_probability) on the predicted offset, its covariance
   /// the chain's plus view_radius_m² I (a place is seen from metres away).
@@ -63,6 +69,12 @@ struct LoopClosureConfig {
   frontend::BootstrapConfig bootstrap{50, 0.01, 0.005};
   /// The NIS of the loop against the graph's prediction must be below χ²₆(nis_probability).
   double nis_probability = 0.999;
+  /// The graph is solved at a keyframe only when one of its accepted loops disagrees with
+  /// the graph's prediction beyond the loop's own noise: eᵀ Σ_loop⁻¹ e ≥ χ²₆(solve_probability)
+  /// (the loop's `graph_nis`). A loop the graph already meets within its noise would move the
+  /// poses by less than that noise; its edge waits in the graph for the next solve. 0 solves
+  /// at every accepted loop.
+  double solve_probability = 0.95;
   /// The chain's covariance (both gates) is the edges' compounded times this: ekf-fr's pose
   /// covariance is overconfident (its median pose NEES on the simulated loops is 4.4–14.6
   /// where 5.3 is consistent: up to 2.8×), and a true loop must not fail the NIS gate for it.

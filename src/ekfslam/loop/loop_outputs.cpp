@@ -18,6 +18,7 @@ nlohmann::json to_json(const LoopCandidate& c) {
                       {"inliers", c.inliers},
                       {"inlier_rms_m", c.inlier_rms_m},
                       {"nis", c.nis},
+                      {"graph_nis", c.graph_nis},
                       {"accepted", c.accepted()},
                       {"reason", to_string(c.outcome)}};
   if (c.outcome == CandidateOutcome::accepted || c.outcome == CandidateOutcome::nis ||
