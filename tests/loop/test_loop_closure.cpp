@@ -121,18 +121,22 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
   }
 }
 
-TEST(LoopClosure, ASecondLapKeepsOneKeyframePerPlaceAndStillClosesLoops) {
-  // Two laps of the circle: in the second every keyframe is at a place the first has.
+/// Two laps of the 5 m circle (16 keyframes a lap, back at the start after the second): in
+/// the second every keyframe is at a place the first has; links with noise (σ_t, σ_r).
+test::KeyframeSequence two_laps(double sigma_t, double sigma_r, std::uint64_t seed) {
   std::vector<core::Pose> anchors = circle_anchors(16, 5.0);
   anchors.pop_back();
   const std::vector<core::Pose> lap = anchors;
   anchors.insert(anchors.end(), lap.begin(), lap.end());
   anchors.push_back(lap.front());
-  core::RandomSource rng(4);
+  core::RandomSource rng(seed);
   const test::Landmarks landmarks =
       test::random_landmarks(600, Vec3(-7, -1, -7), Vec3(7, 1, 7), rng);
-  const test::KeyframeSequence s =
-      test::keyframe_sequence(anchors, landmarks, 0.05, 0.02, 3.0, rng);
+  return test::keyframe_sequence(anchors, landmarks, sigma_t, sigma_r, 3.0, rng);
+}
+
+TEST(LoopClosure, ASecondLapKeepsOneKeyframePerPlaceAndStillClosesLoops) {
+  const test::KeyframeSequence s = two_laps(0.05, 0.02, 4);
   LoopClosureConfig keep_all;
   keep_all.release_revisits = false;
   const LoopRun all = run_keyframes(s, keep_all);
@@ -164,16 +168,7 @@ TEST(LoopClosure, TheGraphIsSolvedOnlyWhenALoopDisagreesWithItBeyondTheLoopsNois
   // Two laps, each link's noise (5 mm, 0.002 rad) below the loops' floors (1 cm, 0.005 rad):
   // the first closure disagrees with the chain's lap of drift, most of the second lap's loops
   // agree with the solved graph.
-  std::vector<core::Pose> anchors = circle_anchors(16, 5.0);
-  anchors.pop_back();
-  const std::vector<core::Pose> lap = anchors;
-  anchors.insert(anchors.end(), lap.begin(), lap.end());
-  anchors.push_back(lap.front());
-  core::RandomSource rng(5);
-  const test::Landmarks landmarks =
-      test::random_landmarks(600, Vec3(-7, -1, -7), Vec3(7, 1, 7), rng);
-  const test::KeyframeSequence s =
-      test::keyframe_sequence(anchors, landmarks, 0.005, 0.002, 3.0, rng);
+  const test::KeyframeSequence s = two_laps(0.005, 0.002, 5);
   LoopClosureConfig always;
   always.solve_probability = 0.0;
   const LoopRun every = run_keyframes(s, always);
