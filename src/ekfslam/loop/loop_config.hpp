@@ -20,8 +20,9 @@ struct PoseGraphConfig {
   /// default √χ²₆(0.95) = 3.55 leaves a correct loop edge nearly its full weight.
   double loop_loss_scale = 3.55;
   int max_iterations = 100;
-  /// Relative decrease of the cost that ends the solve.
-  double function_tolerance = 1e-10;
+  /// Relative decrease of the cost that ends the solve (Ceres' default; 10⁻¹⁰ gave the same
+  /// trajectories on every suite at up to 3× the solve time, docs/loop_closure.md).
+  double function_tolerance = 1e-6;
 };
 
 struct KeyframeConfig {
