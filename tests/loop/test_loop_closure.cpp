@@ -200,6 +200,18 @@ TEST(LoopClosure, TheGraphIsSolvedOnlyWhenALoopDisagreesWithItBeyondTheLoopsNois
   const std::size_t last = s.true_poses.size() - 1;
   EXPECT_LT((gated.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
   EXPECT_LT((every.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
+  // After the run the loops that waited are solved too; with none waiting that is the graph.
+  EXPECT_FALSE(every.loop.has_waiting_loops());
+  const PoseGraph final_every = every.loop.final_graph();
+  for (std::size_t i = 0; i <= last; ++i) {
+    EXPECT_EQ(final_every.pose(i).t, every.loop.graph().pose(i).t) << i;
+  }
+  const PoseGraph final_gated = gated.loop.final_graph();
+  ASSERT_EQ(final_gated.node_count(), gated.loop.graph().node_count());
+  EXPECT_LT((final_gated.pose(last).t - s.true_poses[last].t).norm(), 0.05);
+  if (gated.loop.has_waiting_loops()) {
+    EXPECT_NE(final_gated.pose(last).t, gated.loop.graph().pose(last).t);
+  }
 }
 
 TEST(LoopClosure, TwoIdenticalRoomsAreNotTakenForOne) {

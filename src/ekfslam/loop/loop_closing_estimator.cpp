@@ -164,11 +164,12 @@ std::vector<pipeline::MapFeature> LoopClosingEstimator::map() const {
 }
 
 io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
+  const PoseGraph graph = loop_.final_graph();  // the loops that waited solved too
   io::Trajectory trajectory;
   trajectory.reserve(steps_.size());
   for (const StepRecord& s : steps_) {
     const core::Pose T_world_cam =
-        s.node ? core::compose(loop_.graph().pose(*s.node), s.T_node_cam) : s.T_node_cam;
+        s.node ? core::compose(graph.pose(*s.node), s.T_node_cam) : s.T_node_cam;
     trajectory.push_back({s.timestamp, T_world_cam});
   }
   return trajectory;

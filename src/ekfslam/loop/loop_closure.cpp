@@ -24,6 +24,30 @@ double mahalanobis2(const Eigen::Matrix<double, N, 1>& x, const Eigen::Matrix<do
   return x.dot(llt.solve(x));
 }
 
+/// Two solves of `graph`, the edges from `edges_before` on taken as new. A robust loss judges
+/// a loop by its own tight covariance, so from the drifted graph a correct loop looks like an
+/// outlier and Cauchy's weight would freeze it. The new loops passed the NIS gate against the
+/// graph's prediction: the first solve takes them at full weight (the earlier loops robust),
+/// the second makes every loop robust again from there, so a loop that disagrees with the
+/// others loses its weight. (The new loops: those since the last solve, the ones that waited
+/// for it included.)
+PoseGraphSummary solve_with_new_loops(PoseGraph& graph, std::size_t edges_before,
+                                      const PoseGraphConfig& config) {
+  for (std::size_t e = edges_before; e < graph.edges().size(); ++e) {
+    graph.set_edge_robust(e, false);
+  }
+  const PoseGraphSummary first = graph.optimize(config);
+  for (std::size_t e = edges_before; e < graph.edges().size(); ++e) {
+    graph.set_edge_robust(e, true);
+  }
+  PoseGraphSummary second = graph.optimize(config);
+  second.iterations += first.iterations;
+  second.initial_cost = first.initial_cost;
+  second.solve_ms += first.solve_ms;
+  second.usable = first.usable && second.usable;
+  return second;
+}
+
 }  // namespace
 
 const char* to_string(CandidateOutcome outcome) {
@@ -270,27 +294,22 @@ LoopCandidate LoopClosure::test_candidate(const Reachable& r) {
 }
 
 void LoopClosure::optimize() {
-  const std::size_t edges_before = unsolved_edges_from_;
+  optimizations_.push_back(solve_with_new_loops(graph_, unsolved_edges_from_, config_.graph));
   unsolved_edges_from_ = graph_.edges().size();
-  // Two solves. A robust loss judges a loop by its own tight covariance, so from the drifted
-  // graph a correct loop looks like an outlier and Cauchy's weight would freeze it. The new
-  // loops passed the NIS gate against the graph's prediction: the first solve takes them at
-  // full weight (the earlier loops robust), the second makes every loop robust again from
-  // there, so a loop that disagrees with the others loses its weight. (The new loops: those
-  // since the last solve, the ones that waited for it included.)
-  for (std::size_t e = edges_before; e < graph_.edges().size(); ++e) {
-    graph_.set_edge_robust(e, false);
+}
+
+bool LoopClosure::has_waiting_loops() const {
+  const std::vector<PoseGraphEdge>& edges = graph_.edges();
+  return std::any_of(edges.begin() + static_cast<std::ptrdiff_t>(unsolved_edges_from_), edges.end(),
+                     [](const PoseGraphEdge& e) { return e.kind == EdgeKind::loop; });
+}
+
+PoseGraph LoopClosure::final_graph() const {
+  PoseGraph graph = graph_;
+  if (has_waiting_loops()) {
+    static_cast<void>(solve_with_new_loops(graph, unsolved_edges_from_, config_.graph));
   }
-  const PoseGraphSummary first = graph_.optimize(config_.graph);
-  for (std::size_t e = edges_before; e < graph_.edges().size(); ++e) {
-    graph_.set_edge_robust(e, true);
-  }
-  PoseGraphSummary second = graph_.optimize(config_.graph);
-  second.iterations += first.iterations;
-  second.initial_cost = first.initial_cost;
-  second.solve_ms += first.solve_ms;
-  second.usable = first.usable && second.usable;
-  optimizations_.push_back(second);
+  return graph;
 }
 
 }  // namespace ekfslam::loop

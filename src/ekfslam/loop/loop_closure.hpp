@@ -72,8 +72,14 @@ class LoopClosure {
 
   const LoopClosureConfig& config() const { return config_; }
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
-  /// Node i is keyframe i.
+  /// Node i is keyframe i: the graph as the online estimate uses it (loops that agreed with it
+  /// within their noise wait for the next solve, LoopClosureConfig::solve_probability).
   const PoseGraph& graph() const { return graph_; }
+  /// Whether loop edges wait for a solve.
+  bool has_waiting_loops() const;
+  /// The graph with the waiting loops solved too (a copy; graph() itself when none wait): the
+  /// trajectory after the run.
+  [[nodiscard]] PoseGraph final_graph() const;
   std::size_t accepted_loops() const { return accepted_; }
   const std::vector<PoseGraphSummary>& optimizations() const { return optimizations_; }
   /// Bytes of the keyframes (Keyframe::memory_bytes, summed, after the releases).
@@ -94,7 +100,7 @@ class LoopClosure {
   /// The earlier keyframes that pass the reachability gate, most reachable first.
   std::vector<Reachable> reachable_keyframes();
   LoopCandidate test_candidate(const Reachable& r);
-  /// Solves the graph, the edges from unsolved_edges_from_ on taken as new (see optimize()).
+  /// Solves the graph, the edges from unsolved_edges_from_ on taken as new.
   void optimize();
   /// Releases the newest keyframe's keypoints when one of its accepted `candidates` shows it
   /// at an earlier keyframe's place (LoopClosureConfig::release_revisits).

@@ -39,7 +39,7 @@ nlohmann::json write_loop_outputs(const std::filesystem::path& dir,
                                   const LoopClosingEstimator& estimator) {
   io::write_tum_trajectory(dir / "trajectory_optimized.txt", estimator.optimized_trajectory());
   const LoopClosure& loop = estimator.loop_closure();
-  write_g2o_file((dir / "graph.g2o").string(), loop.graph());
+  write_g2o_file((dir / "graph.g2o").string(), loop.final_graph());  // as trajectory_optimized
   std::ofstream loops(dir / "loops.jsonl");
   if (!loops) {
     throw InputError("cannot write " + (dir / "loops.jsonl").string());
