@@ -27,9 +27,8 @@ class LoopClosingEstimator : public pipeline::Estimator {
                        std::uint64_t seed);
 
   std::string name() const override { return "ekf-fr-lc"; }
-  /// The frame's features are extracted here (the extractor VRO would use, same
-  /// configuration, so the filter sees the same features) and handed to the filter's
-  /// process_features; a keyframe keeps a copy of the strongest of them. The step's
+  /// The filter's step on the frame; a new keyframe then takes the strongest of the features
+  /// the filter extracted (EkfSlamEstimator::current_features, read in place). The step's
   /// loops_accepted names the earlier steps of the loops accepted at it.
   pipeline::StepResult process(const io::Frame& frame) override;
   /// The filter's map, corrected like the pose.
