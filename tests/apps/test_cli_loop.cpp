@@ -8,6 +8,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "support/test_data.hpp"
@@ -61,6 +63,24 @@ TEST_F(CliLoop, ALoopKeyReachesTheEstimator) {
   const nlohmann::json summary = read_json(dir_.path() / "defaults" / "summary.json");
   EXPECT_GT(summary["loop"]["accepted_loops"].get<std::size_t>(), 0u) << summary.dump(2);
   EXPECT_EQ(summary["config"]["loop"]["min_matches"].get<std::size_t>(), 10u);
+  // log.jsonl: the steps that accepted loops name their earlier frames, as loops.jsonl does.
+  std::vector<std::pair<std::size_t, std::size_t>> logged, listed;
+  std::ifstream log(dir_.path() / "defaults" / "log.jsonl");
+  for (std::string line; std::getline(log, line);) {
+    const nlohmann::json step = nlohmann::json::parse(line);
+    for (const auto& earlier : step.value("loops_accepted", nlohmann::json::array())) {
+      logged.push_back({earlier.get<std::size_t>(), step["index"].get<std::size_t>()});
+    }
+  }
+  std::ifstream loops(dir_.path() / "defaults" / "loops.jsonl");
+  for (std::string line; std::getline(loops, line);) {
+    const nlohmann::json c = nlohmann::json::parse(line);
+    if (c["accepted"].get<bool>()) {
+      listed.push_back({c["earlier_step"].get<std::size_t>(), c["later_step"].get<std::size_t>()});
+    }
+  }
+  EXPECT_FALSE(logged.empty());
+  EXPECT_EQ(logged, listed);
 
   // Keyframes and candidates need min_matches keypoints and matches: none has a million.
   const test::CliResult strict = run_lc("strict", "loop:\n  min_matches: 1000000\n");

@@ -37,6 +37,9 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
   j["frames_dropped"] = step.frames_dropped;
   j["ms_per_stage"] = stage_times_to_json(step.ms_per_stage);
   j["ms_total"] = step.total_ms();
+  if (!step.loops_accepted.empty()) {  // ekf-fr-lc: the earlier steps of its accepted loops
+    j["loops_accepted"] = step.loops_accepted;
+  }
   if (is_finite(step.T_world_cam)) {
     const auto& t = step.T_world_cam.t;
     const auto& q = step.T_world_cam.q;
