@@ -161,7 +161,14 @@ TEST_F(ReportOnWall, ARunThatClosesLoopsHasTheirSectionAndTheirLinesOnThePlots) 
   EXPECT_EQ(segments[0].first, run.trajectory[2].T_world_cam.t);
   EXPECT_EQ(segments[0].second, run.trajectory[25].T_world_cam.t);
 
+  EXPECT_FALSE(run.optimized_trajectory.has_value());
+  // Its optimized trajectory, when it wrote one, is a line of its own on both views.
+  std::filesystem::copy_file(lc / "trajectory.txt", lc / "trajectory_optimized.txt");
+  ASSERT_TRUE(read_run(lc).optimized_trajectory.has_value());
+  EXPECT_EQ(read_run(lc).optimized_trajectory->size(), run.trajectory.size());
+
   const std::string html = build_report({runs_->run_dirs()[0], lc});
+  EXPECT_EQ(count_occurrences(html, ">ekf-fr-lc (optimized)</text>"), 2u);  // both legends
   EXPECT_FALSE(contains(html, "No run closes loops"));
   EXPECT_EQ(count_occurrences(html, ">loops · ekf-fr-lc</text>"), 2u);  // both views' legends
   // The outcomes: 4 candidates, 2 accepted, 1 too few matches, 0 ransac, ..., 1 NIS.

@@ -40,6 +40,8 @@ inline constexpr const char* kTimeAxisLabel = "time since the first frame [s]";
 
 /// The colour of the ground truth in every plot.
 inline constexpr const char* kGroundTruthColour = "#222222";
+/// ekf-fr-lc's optimized trajectory (trajectory_optimized.txt) on the trajectory views.
+inline constexpr const char* kOptimizedColour = "#8c8c8c";
 
 /// A qualitative palette (Tableau 10), cycled.
 std::string palette_colour(std::size_t index);

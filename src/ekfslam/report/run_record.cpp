@@ -129,6 +129,9 @@ RunRecord read_run(const fs::path& dir, const std::optional<fs::path>& ground_tr
   if (fs::is_regular_file(dir / "loops.jsonl", ec)) {
     run.loops = read_loops(dir / "loops.jsonl");
   }
+  if (fs::is_regular_file(dir / "trajectory_optimized.txt", ec)) {
+    run.optimized_trajectory = io::read_tum_trajectory(dir / "trajectory_optimized.txt");
+  }
 
   if (ground_truth_file) {
     run.ground_truth_file = *ground_truth_file;

@@ -1,9 +1,9 @@
 #pragma once
 // What `ekfslam run ... --out DIR` wrote, read back for the report: summary.json,
 // log.jsonl (one JSON object per frame, see pipeline/run_writer.hpp), trajectory.txt and,
-// where the method wrote them, pose_covariance.txt and loops.jsonl (ekf-fr-lc's loop
-// candidates, docs/loop_closure.md), plus the ground truth the run names (or one given
-// instead).
+// where the method wrote them, pose_covariance.txt, loops.jsonl (ekf-fr-lc's loop
+// candidates, docs/loop_closure.md) and trajectory_optimized.txt, plus the ground truth the run
+// names (or one given instead).
 
 #include <nlohmann/json.hpp>
 
@@ -58,7 +58,10 @@ struct RunRecord {
   io::Trajectory trajectory;
   io::PoseCovariances pose_covariances;          ///< empty: the method wrote none
   std::optional<std::vector<LoopRecord>> loops;  ///< none: the method closes no loops
-  std::filesystem::path ground_truth_file;       ///< empty: no ground truth
+  /// trajectory_optimized.txt (ekf-fr-lc: every step after the run's pose-graph solves);
+  /// none when the method wrote none.
+  std::optional<io::Trajectory> optimized_trajectory;
+  std::filesystem::path ground_truth_file;  ///< empty: no ground truth
   std::optional<io::Trajectory> ground_truth;
   /// Why the run has no ground truth although one was named (a file that is gone), or "".
   std::string ground_truth_note;

@@ -80,6 +80,10 @@ std::string view_figure(const ReportRuns& runs, const std::string& title,
   }
   for (const ReportRun& run : runs.runs) {
     plot.add_line(run.label, project(run.record.trajectory, to_plane), run.colour);
+    if (run.record.optimized_trajectory) {
+      plot.add_line(run.label + " (optimized)", project(*run.record.optimized_trajectory, to_plane),
+                    kOptimizedColour);
+    }
   }
   for (const ReportRun& run : runs.runs) {
     std::vector<PlotPoint> segments = loop_segments(run.record, to_plane);
@@ -110,7 +114,8 @@ std::string trajectory_section(const ReportRuns& runs) {
       "Camera positions in the world frame seen from above (X right, Z forward), as "
       "estimated: each run starts at the ground-truth pose of its first frame and is not "
       "aligned. Ground truth dashed; a run's accepted loops (ekf-fr-lc) dashed in its colour, "
-      "from the earlier to the later position of each.");
+      "from the earlier to the later position of each, and its optimized trajectory "
+      "(trajectory_optimized.txt, after the pose graph's solves) in grey.");
   html += html_figure(
       view_figure(runs, "Side view (Z–Y)", "Z [m]", "−Y [m]",
                   [](const Vec3& p) {
