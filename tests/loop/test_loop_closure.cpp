@@ -202,11 +202,13 @@ TEST(LoopClosure, TheGraphIsSolvedOnlyWhenALoopDisagreesWithItBeyondTheLoopsNois
   EXPECT_LT((every.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
   // After the run the loops that waited are solved too; with none waiting that is the graph.
   EXPECT_FALSE(every.loop.has_waiting_loops());
-  const PoseGraph final_every = every.loop.final_graph();
+  const PoseGraph& final_every = every.loop.final_graph();
+  EXPECT_EQ(&final_every, &every.loop.graph());
   for (std::size_t i = 0; i <= last; ++i) {
     EXPECT_EQ(final_every.pose(i).t, every.loop.graph().pose(i).t) << i;
   }
-  const PoseGraph final_gated = gated.loop.final_graph();
+  const PoseGraph& final_gated = gated.loop.final_graph();
+  EXPECT_EQ(&gated.loop.final_graph(), &final_gated);  // solved once, kept
   ASSERT_EQ(final_gated.node_count(), gated.loop.graph().node_count());
   EXPECT_LT((final_gated.pose(last).t - s.true_poses[last].t).norm(), 0.05);
   if (gated.loop.has_waiting_loops()) {

@@ -164,7 +164,7 @@ std::vector<pipeline::MapFeature> LoopClosingEstimator::map() const {
 }
 
 io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
-  const PoseGraph graph = loop_.final_graph();  // the loops that waited solved too
+  const PoseGraph& graph = loop_.final_graph();  // the loops that waited solved too
   io::Trajectory trajectory;
   trajectory.reserve(steps_.size());
   for (const StepRecord& s : steps_) {

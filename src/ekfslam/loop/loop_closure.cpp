@@ -109,6 +109,7 @@ core::Pose LoopClosure::correction() const {
 }
 
 std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Mat6& C_previous) {
+  final_graph_.reset();  // the graph changes
   const std::size_t id = keyframes_.size();
   keyframe.id = id;
   keyframe_bytes_ += keyframe.memory_bytes();
@@ -304,12 +305,15 @@ bool LoopClosure::has_waiting_loops() const {
                      [](const PoseGraphEdge& e) { return e.kind == EdgeKind::loop; });
 }
 
-PoseGraph LoopClosure::final_graph() const {
-  PoseGraph graph = graph_;
-  if (has_waiting_loops()) {
-    static_cast<void>(solve_with_new_loops(graph, unsolved_edges_from_, config_.graph));
+const PoseGraph& LoopClosure::final_graph() const {
+  if (!has_waiting_loops()) {
+    return graph_;
   }
-  return graph;
+  if (!final_graph_) {
+    final_graph_ = graph_;
+    static_cast<void>(solve_with_new_loops(*final_graph_, unsolved_edges_from_, config_.graph));
+  }
+  return *final_graph_;
 }
 
 }  // namespace ekfslam::loop

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,9 +78,10 @@ class LoopClosure {
   const PoseGraph& graph() const { return graph_; }
   /// Whether loop edges wait for a solve.
   bool has_waiting_loops() const;
-  /// The graph with the waiting loops solved too (a copy; graph() itself when none wait): the
-  /// trajectory after the run.
-  [[nodiscard]] PoseGraph final_graph() const;
+  /// The graph with the waiting loops solved too, for the trajectory after the run: graph()
+  /// itself when none wait, else a solved copy, kept until the next keyframe (so the run's
+  /// outputs, its map and the benchmark share one solve).
+  [[nodiscard]] const PoseGraph& final_graph() const;
   std::size_t accepted_loops() const { return accepted_; }
   const std::vector<PoseGraphSummary>& optimizations() const { return optimizations_; }
   /// Bytes of the keyframes (Keyframe::memory_bytes, summed, after the releases).
@@ -119,7 +121,8 @@ class LoopClosure {
   double reach_gate_ = 0.0;
   double nis_gate_ = 0.0;
   double solve_gate_ = 0.0;
-  std::size_t unsolved_edges_from_ = 0;  ///< the first edge no solve has seen yet
+  std::size_t unsolved_edges_from_ = 0;           ///< the first edge no solve has seen yet
+  mutable std::optional<PoseGraph> final_graph_;  ///< final_graph()'s copy, when loops wait
 };
 
 }  // namespace ekfslam::loop
