@@ -5,7 +5,8 @@
 // peak so far, and the features in the filter; none of them may grow with the length of
 // the run (docs/robustness.md, "Long runs"). With ekf-fr-lc also its loop closure's wall ms
 // per frame, detection (keyframes, candidates, verification) and the pose graph's solves
-// apart, and the block's worst step of solves (docs/loop_closure.md).
+// apart, the block's worst step of solves, and the pose graph's keyframes, nodes and edges
+// at the block's end (docs/loop_closure.md).
 //
 //   build/bench/long_run [--frames 20000] [--block 1000] [--scenario paper-indoor-7]
 //                        [--method ekf-fr] [--config FILE] [--seed 0]
@@ -15,11 +16,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "ekfslam/config/config.hpp"
 #include "ekfslam/core/process_memory.hpp"
 #include "ekfslam/core/stopwatch.hpp"
+#include "ekfslam/methods/loop_methods.hpp"
 #include "ekfslam/methods/methods.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
 #include "ekfslam/sim/loop_renderer.hpp"
@@ -70,20 +73,26 @@ struct Block {
 };
 
 void print_header() {
-  std::printf("%8s %6s %14s %10s %8s %9s %9s %8s %7s %8s %8s %8s\n", "frames", "laps",
+  std::printf("%8s %6s %14s %10s %8s %9s %9s %8s %7s %8s %8s %8s %9s %7s %7s\n", "frames", "laps",
               "cpu_ms/frame", "render_ms", "rss_MiB", "peak_MiB", "map_mean", "map_max", "resets",
-              "loop_ms", "opt_ms", "opt_max");
+              "loop_ms", "opt_ms", "opt_max", "keyframes", "nodes", "edges");
 }
 
-void print_block(std::size_t frames_done, double laps, const Block& block) {
+void print_block(std::size_t frames_done, double laps, const Block& block,
+                 const std::optional<methods::GraphSize>& graph) {
   const core::ProcessMemory memory = core::process_memory();
   const double n = static_cast<double>(std::max<std::size_t>(block.frames, 1));
   std::printf(
-      "%8zu %6.1f %14.2f %10.2f %8.1f %9.1f %9.1f %8zu %7zu %8.2f %8.2f %8.1f\n", frames_done, laps,
+      "%8zu %6.1f %14.2f %10.2f %8.1f %9.1f %9.1f %8zu %7zu %8.2f %8.2f %8.1f", frames_done, laps,
       block.estimator_cpu_ms / n, block.render_ms / n, static_cast<double>(memory.rss_kib) / 1024.0,
       static_cast<double>(memory.peak_rss_kib) / 1024.0,
       static_cast<double>(block.map_size_sum) / n, block.map_size_max, block.resets,
       block.loop_detection_ms / n, block.loop_optimization_ms / n, block.loop_optimization_max_ms);
+  if (graph) {
+    std::printf(" %9zu %7zu %7zu\n", graph->keyframes, graph->nodes, graph->edges);
+  } else {
+    std::printf(" %9s %7s %7s\n", "-", "-", "-");
+  }
   std::fflush(stdout);
 }
 
@@ -110,7 +119,8 @@ int run(const Options& opt) {
     const pipeline::StepResult step = estimator->process(frame);
     block.add(step, core::thread_cpu_ms() - cpu_start, render_ms);
     if (block.frames == opt.block || k + 1 == opt.frames) {
-      print_block(k + 1, static_cast<double>(k + 1) / frames_per_lap, block);
+      print_block(k + 1, static_cast<double>(k + 1) / frames_per_lap, block,
+                  methods::graph_size(*estimator));
       block = Block{};
     }
   }

@@ -185,14 +185,19 @@ TEST(Config, BadLoopClosureKeysAreErrorsThatNameTheKey) {
             std::string::npos);
   EXPECT_NE(error_of("loop:\n  release_revisits: 2\n").find("loop.release_revisits"),
             std::string::npos);
+  EXPECT_NE(error_of("loop:\n  merge_revisits: maybe\n").find("loop.merge_revisits"),
+            std::string::npos);
   const loop::LoopClosureConfig l =
       parse_config(
-          "loop:\n  max_loops_per_keyframe: 4\n  solve_probability: 0\n  release_revisits: false\n",
+          "loop:\n  max_loops_per_keyframe: 4\n  solve_probability: 0\n  release_revisits: false\n"
+          "  merge_revisits: false\n",
           "l.yaml")
           .method.loop;
   EXPECT_EQ(l.max_loops_per_keyframe, 4u);
   EXPECT_EQ(l.solve_probability, 0.0);
   EXPECT_FALSE(l.release_revisits);
+  EXPECT_FALSE(l.merge_revisits);
+  EXPECT_TRUE(loop::LoopClosureConfig{}.merge_revisits);
 }
 
 TEST(Config, LoadConfigReadsAFileAndNamesAMissingOne) {

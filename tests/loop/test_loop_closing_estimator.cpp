@@ -85,9 +85,9 @@ TEST(LoopClosingEstimator, KeyframesAcrossResetsAndWithoutLoopsItIsEkfFr) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const nlohmann::json summary = write_loop_outputs(dir, lc);
-  for (const char* key :
-       {"keyframes", "keyframe_bytes", "bytes_per_keyframe", "processes", "nodes",
-        "reachable_pairs", "candidates", "accepted_loops", "optimizations", "released_keyframes"}) {
+  for (const char* key : {"keyframes", "keyframe_bytes", "bytes_per_keyframe", "processes", "nodes",
+                          "reachable_pairs", "candidates", "accepted_loops", "optimizations",
+                          "released_keyframes", "merged_keyframes", "edges"}) {
     ASSERT_TRUE(summary.contains(key) && summary[key].is_number_unsigned()) << key;
   }
   EXPECT_TRUE(summary["loop_ms"].is_number());

@@ -79,8 +79,11 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
     const test::KeyframeSequence s =
         test::keyframe_sequence(circle_anchors(16, 5.0), landmarks, 0.05, 0.02, 3.0, rng);
     LoopRun run = run_keyframes(s);
-    ASSERT_EQ(run.loop.graph().node_count(), s.true_poses.size());
     ASSERT_EQ(run.loop.keyframes().size(), s.true_poses.size());
+    // The return to the start is a revisit: a pose on node 0, not a node of its own.
+    EXPECT_EQ(run.loop.merged_keyframes(), 1u) << "seed " << seed;
+    EXPECT_EQ(run.loop.node_of(16), 0u) << "seed " << seed;
+    ASSERT_EQ(run.loop.graph().node_count(), s.true_poses.size() - run.loop.merged_keyframes());
     EXPECT_GT(run.loop.accepted_loops(), 0u) << "seed " << seed;
     bool closes_the_circle = false;
     std::map<std::size_t, std::size_t> per_keyframe;
@@ -101,8 +104,8 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
     }
     EXPECT_TRUE(closes_the_circle) << "seed " << seed;
     std::vector<core::Pose> optimized;
-    for (std::size_t i = 0; i < run.loop.graph().node_count(); ++i) {
-      optimized.push_back(run.loop.graph().pose(i));
+    for (std::size_t i = 0; i < run.loop.keyframes().size(); ++i) {
+      optimized.push_back(run.loop.keyframe_pose(i, run.loop.graph()));
     }
     std::vector<core::Pose> online;
     for (const Keyframe& kf : s.keyframes) {
@@ -121,13 +124,15 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
   }
 }
 
-/// Two laps of the 5 m circle (16 keyframes a lap, back at the start after the second): in
-/// the second every keyframe is at a place the first has; links with noise (σ_t, σ_r).
-test::KeyframeSequence two_laps(double sigma_t, double sigma_r, std::uint64_t seed) {
-  std::vector<core::Pose> anchors = circle_anchors(16, 5.0);
-  anchors.pop_back();
-  const std::vector<core::Pose> lap = anchors;
-  anchors.insert(anchors.end(), lap.begin(), lap.end());
+/// `n` laps of the 5 m circle (16 keyframes a lap, back at the start after the last): from
+/// the second on every keyframe is at a place the first has; links with noise (σ_t, σ_r).
+test::KeyframeSequence laps(std::size_t n, double sigma_t, double sigma_r, std::uint64_t seed) {
+  std::vector<core::Pose> lap = circle_anchors(16, 5.0);
+  lap.pop_back();
+  std::vector<core::Pose> anchors;
+  for (std::size_t i = 0; i < n; ++i) {
+    anchors.insert(anchors.end(), lap.begin(), lap.end());
+  }
   anchors.push_back(lap.front());
   core::RandomSource rng(seed);
   const test::Landmarks landmarks =
@@ -136,7 +141,7 @@ test::KeyframeSequence two_laps(double sigma_t, double sigma_r, std::uint64_t se
 }
 
 TEST(LoopClosure, ASecondLapKeepsOneKeyframePerPlaceAndStillClosesLoops) {
-  const test::KeyframeSequence s = two_laps(0.05, 0.02, 4);
+  const test::KeyframeSequence s = laps(2, 0.05, 0.02, 4);
   LoopClosureConfig keep_all;
   keep_all.release_revisits = false;
   const LoopRun all = run_keyframes(s, keep_all);
@@ -161,14 +166,66 @@ TEST(LoopClosure, ASecondLapKeepsOneKeyframePerPlaceAndStillClosesLoops) {
   // ... and the loops still hold the second lap to the first.
   EXPECT_GE(released.loop.accepted_loops(), 8u);
   const std::size_t last = s.true_poses.size() - 1;
-  EXPECT_LT((released.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
+  EXPECT_LT(
+      (released.loop.keyframe_pose(last, released.loop.graph()).t - s.true_poses[last].t).norm(),
+      0.05);
+}
+
+TEST(LoopClosure, LapAfterLapTheGraphGrowsWithThePlacesNotTheLaps) {
+  const test::KeyframeSequence s = laps(3, 0.05, 0.02, 6);
+  LoopClosureConfig node_per_keyframe;
+  node_per_keyframe.merge_revisits = false;
+  const LoopRun all = run_keyframes(s, node_per_keyframe);
+  LoopRun merged{LoopClosure({}, 1), {}};
+  std::vector<std::size_t> nodes, edges;  // after each keyframe
+  for (const Keyframe& kf : s.keyframes) {
+    const auto found = merged.loop.add_keyframe(kf, s.link_covariance);
+    merged.candidates.insert(merged.candidates.end(), found.begin(), found.end());
+    nodes.push_back(merged.loop.graph().node_count());
+    edges.push_back(merged.loop.graph().edges().size());
+  }
+  const LoopClosure& loop = merged.loop;
+  ASSERT_EQ(loop.keyframes().size(), 49u);
+  EXPECT_EQ(all.loop.graph().node_count(), 49u);
+  EXPECT_EQ(all.loop.merged_keyframes(), 0u);
+  // Every released revisit was merged (one loop per keyframe), into a first-lap node.
+  EXPECT_EQ(loop.merged_keyframes(), loop.released_keyframes());
+  EXPECT_EQ(loop.graph().node_count(), 49u - loop.merged_keyframes());
+  std::size_t merges = 0;
+  for (std::size_t k = 1; k < loop.keyframes().size(); ++k) {
+    if (nodes[k] == nodes[k - 1]) {  // merged: no node of its own
+      ++merges;
+      EXPECT_FALSE(loop.keyframes()[k].has_appearance()) << k;
+      EXPECT_LT(loop.node_of(k), 16u) << k;
+    } else {
+      EXPECT_EQ(loop.node_of(k), nodes[k] - 1) << k;
+    }
+  }
+  EXPECT_EQ(merges, loop.merged_keyframes());
+  EXPECT_GE(merges, 24u);
+  // The third lap adds (almost) nothing: its places have nodes, its edges are fused into the
+  // second lap's.
+  EXPECT_LE(nodes[48] - nodes[32], 2u);
+  EXPECT_LE(edges[48] - edges[32], 4u);
+  EXPECT_LE(nodes[48], 16u + 6u);
+  // And the estimate is as good as with a node per keyframe (the links' noise leaves both
+  // ~0.17 m off mid-lap): every keyframe, and the last at the start.
+  std::vector<core::Pose> with_merges, with_all;
+  for (std::size_t k = 0; k < loop.keyframes().size(); ++k) {
+    with_merges.push_back(loop.keyframe_pose(k, loop.final_graph()));
+    with_all.push_back(all.loop.keyframe_pose(k, all.loop.final_graph()));
+  }
+  const double rmse_merged = anchor_rmse(with_merges, s.true_poses);
+  const double rmse_all = anchor_rmse(with_all, s.true_poses);
+  EXPECT_LT(rmse_merged, 1.2 * rmse_all) << rmse_merged << " vs " << rmse_all;
+  EXPECT_LT((with_merges.back().t - s.true_poses.back().t).norm(), 0.05);
 }
 
 TEST(LoopClosure, TheGraphIsSolvedOnlyWhenALoopDisagreesWithItBeyondTheLoopsNoise) {
   // Two laps, each link's noise (5 mm, 0.002 rad) below the loops' floors (1 cm, 0.005 rad):
   // the first closure disagrees with the chain's lap of drift, most of the second lap's loops
   // agree with the solved graph.
-  const test::KeyframeSequence s = two_laps(0.005, 0.002, 5);
+  const test::KeyframeSequence s = laps(2, 0.005, 0.002, 5);
   LoopClosureConfig always;
   always.solve_probability = 0.0;
   const LoopRun every = run_keyframes(s, always);
@@ -198,21 +255,24 @@ TEST(LoopClosure, TheGraphIsSolvedOnlyWhenALoopDisagreesWithItBeyondTheLoopsNois
   EXPECT_GE(gated.loop.optimizations().size(), 1u);
   // The skipped loops' edges are in the graph, and the result is as good.
   const std::size_t last = s.true_poses.size() - 1;
-  EXPECT_LT((gated.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
-  EXPECT_LT((every.loop.graph().pose(last).t - s.true_poses[last].t).norm(), 0.05);
+  EXPECT_LT((gated.loop.keyframe_pose(last, gated.loop.graph()).t - s.true_poses[last].t).norm(),
+            0.05);
+  EXPECT_LT((every.loop.keyframe_pose(last, every.loop.graph()).t - s.true_poses[last].t).norm(),
+            0.05);
   // After the run the loops that waited are solved too; with none waiting that is the graph.
   EXPECT_FALSE(every.loop.has_waiting_loops());
   const PoseGraph& final_every = every.loop.final_graph();
   EXPECT_EQ(&final_every, &every.loop.graph());
-  for (std::size_t i = 0; i <= last; ++i) {
+  for (std::size_t i = 0; i < every.loop.graph().node_count(); ++i) {
     EXPECT_EQ(final_every.pose(i).t, every.loop.graph().pose(i).t) << i;
   }
   const PoseGraph& final_gated = gated.loop.final_graph();
   EXPECT_EQ(&gated.loop.final_graph(), &final_gated);  // solved once, kept
   ASSERT_EQ(final_gated.node_count(), gated.loop.graph().node_count());
-  EXPECT_LT((final_gated.pose(last).t - s.true_poses[last].t).norm(), 0.05);
+  EXPECT_LT((gated.loop.keyframe_pose(last, final_gated).t - s.true_poses[last].t).norm(), 0.05);
   if (gated.loop.has_waiting_loops()) {
-    EXPECT_NE(final_gated.pose(last).t, gated.loop.graph().pose(last).t);
+    const std::size_t n = gated.loop.graph().node_count() - 1;
+    EXPECT_NE(final_gated.pose(n).t, gated.loop.graph().pose(n).t);
   }
 }
 

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/error.hpp"
+#include "ekfslam/core/quaternion.hpp"
 #include "loop/pose_graph_scenes.hpp"
 
 namespace ekfslam::loop {
@@ -120,6 +123,31 @@ TEST(PoseGraph, RejectsBadEdges) {
   EXPECT_THROW(graph.add_edge({0, 1, {}, not_pd, EdgeKind::odometry}), InputError);
   EXPECT_NO_THROW(graph.add_edge({0, 1, {}, Mat6::Identity(), EdgeKind::odometry}));
   EXPECT_THROW(information_from_covariance(not_pd), InputError);
+}
+
+TEST(PoseGraph, PopsItsLastEdgesAndNodesAndReplacesAMeasurement) {
+  PoseGraph graph;
+  EXPECT_THROW(graph.pop_node(), std::logic_error);
+  EXPECT_THROW(graph.pop_edge(), std::logic_error);
+  graph.add_node({});
+  graph.add_node({Vec3(1, 0, 0), core::quat_identity()});
+  graph.add_node({Vec3(2, 0, 0), core::quat_identity()});
+  graph.add_edge({0, 1, {Vec3(1, 0, 0), core::quat_identity()}, Mat6::Identity()});
+  graph.add_edge({1, 2, {Vec3(1, 0, 0), core::quat_identity()}, Mat6::Identity()});
+  EXPECT_THROW(graph.pop_node(), std::logic_error);  // node 2 still has an edge
+  graph.pop_edge();
+  graph.pop_node();
+  EXPECT_EQ(graph.node_count(), 2u);
+  ASSERT_EQ(graph.edges().size(), 1u);
+  EXPECT_EQ(graph.edges()[0].to, 1u);
+  const core::Pose T{Vec3(0.5, 0, 0), core::quat_identity()};
+  graph.set_edge_measurement(0, T, 4.0 * Mat6::Identity());
+  EXPECT_EQ(graph.edges()[0].T_from_to.t, T.t);
+  EXPECT_EQ(graph.edges()[0].information, 4.0 * Mat6::Identity());
+  EXPECT_THROW(graph.set_edge_measurement(0, T, -Mat6::Identity()), InputError);
+  EXPECT_THROW(graph.set_edge_measurement(1, T, Mat6::Identity()), std::out_of_range);
+  ASSERT_TRUE(graph.optimize({}).usable);
+  EXPECT_LT((graph.pose(1).t - T.t).norm(), 1e-6);  // the new measurement holds
 }
 
 TEST(PoseGraph, InformationIsTheInverseCovariance) {

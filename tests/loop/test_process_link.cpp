@@ -9,8 +9,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <limits>
 
+#include "ekfslam/core/error.hpp"
 #include "ekfslam/core/pose_error.hpp"
 #include "ekfslam/core/quaternion.hpp"
 #include "support/numerical_jacobian.hpp"
@@ -197,6 +199,88 @@ TEST(ProcessLink, MakeLinkFloorsAndReplacesABrokenCovariance) {
   EXPECT_TRUE(positive_definite(link.covariance));
   ended.pose_covariance(0, 0) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(make_link(ended, T_next).covariance, Mat6::Identity());
+}
+
+TEST(ProcessLink, InverseCovarianceIsTheInversesJacobian) {
+  core::RandomSource rng(44);
+  for (int trial = 0; trial < 5; ++trial) {
+    const core::Pose T_ab = test::random_pose(rng, 2.0, 1.0);
+    const core::Pose T_ba = core::inverse(T_ab);
+    const auto f = [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+      return core::minimal_pose_error(T_ba, core::inverse(perturb(T_ab, d)));
+    };
+    const Eigen::MatrixXd J = test::numerical_jacobian(f, Eigen::VectorXd::Zero(6));
+    const Mat6 C_ab = random_covariance(rng, 0.1);
+    const Mat6 expected = J * C_ab * J.transpose();
+    EXPECT_LT((inverse_covariance(T_ab, C_ab) - expected).norm(), 1e-6 * expected.norm())
+        << "trial " << trial;
+    // Inverting twice is the identity, the covariance included.
+    const RelativePose back = invert(invert({T_ab, C_ab}));
+    EXPECT_LT((back.T_a_b.t - T_ab.t).norm(), 1e-12);
+    EXPECT_LT((back.covariance - C_ab).norm(), 1e-12 * C_ab.norm());
+    // A pose composed with its inverse: identity, with the two covariances compounded.
+    const RelativePose loop = compose({T_ab, C_ab}, invert({T_ab, C_ab}));
+    EXPECT_LT(loop.T_a_b.t.norm(), 1e-12);
+    EXPECT_LT(
+        (loop.covariance - compound_covariance(T_ab, C_ab, T_ba, inverse_covariance(T_ab, C_ab)))
+            .norm(),
+        1e-15 * C_ab.norm());
+  }
+}
+
+TEST(ProcessLink, FusedMeasurementsAreTheInformationWeightedMean) {
+  core::RandomSource rng(45);
+  const core::Pose T = test::random_pose(rng, 2.0, 1.0);
+  const Mat6 C_a = random_covariance(rng, 0.1) + 1e-4 * Mat6::Identity();
+  const Mat6 C_b = random_covariance(rng, 0.1) + 1e-4 * Mat6::Identity();
+  const Mat6 O_a = C_a.inverse();
+  const Mat6 O_b = C_b.inverse();
+  {
+    // The same measurement twice: unchanged, the information doubled.
+    core::Pose fused = T;
+    Mat6 O = O_a;
+    fuse_measurements(fused, O, T, O_a);
+    EXPECT_LT((fused.t - T.t).norm(), 1e-12);
+    EXPECT_LT(core::rotation_angle_between(fused.q, T.q), 1e-12);
+    EXPECT_LT((O - 2.0 * O_a).norm(), 1e-9 * O_a.norm());
+  }
+  {
+    // Translations alone (rotations equal): the fusion is linear, the weighted mean exactly.
+    const core::Pose T_b{T.t + Vec3(0.3, -0.2, 0.1), T.q};
+    core::Pose fused = T;
+    Mat6 O = O_a;
+    fuse_measurements(fused, O, T_b, O_b);
+    Vec6 delta = Vec6::Zero();
+    delta.head<3>() = T_b.t - T.t;
+    const Vec6 expected = (O_a + O_b).ldlt().solve(O_b * delta);
+    EXPECT_LT((fused.t - (T.t + expected.head<3>())).norm(), 1e-9);
+    EXPECT_LT(
+        core::rotation_angle_between(
+            fused.q, core::quat_multiply(T.q, core::quat_from_rotation_vector(expected.tail<3>()))),
+        1e-9);
+  }
+  {
+    // A measurement with a thousand times the information wins; the order barely matters
+    // for small differences (first order).
+    const core::Pose T_b{
+        T.t + Vec3(0.01, 0.0, -0.01),
+        core::quat_multiply(T.q, core::quat_from_rotation_vector(Vec3(0.005, -0.003, 0.002)))};
+    core::Pose ab = T;
+    Mat6 O_ab = O_a;
+    fuse_measurements(ab, O_ab, T_b, 1000.0 * O_a);
+    EXPECT_LT((ab.t - T_b.t).norm(), 1e-4);
+    core::Pose x = T;
+    Mat6 O_x = O_a;
+    fuse_measurements(x, O_x, T_b, O_b);
+    core::Pose y = T_b;
+    Mat6 O_y = O_b;
+    fuse_measurements(y, O_y, T, O_a);
+    EXPECT_LT((x.t - y.t).norm(), 1e-4);
+    EXPECT_LT(core::rotation_angle_between(x.q, y.q), 1e-4);
+  }
+  core::Pose fused = T;
+  Mat6 O = Mat6::Zero();
+  EXPECT_THROW(fuse_measurements(fused, O, T, Mat6::Zero()), InputError);
 }
 
 }  // namespace

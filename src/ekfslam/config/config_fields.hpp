@@ -75,6 +75,7 @@ void visit_loop(Visitor& v, loop::LoopClosureConfig& l) {
     v.number("view_angle_rad", l.view_angle_rad, 1e-6, std::numbers::pi);
     v.number("chain_covariance_scale", l.chain_covariance_scale, 1.0, 1e6);
     v.flag("release_revisits", l.release_revisits);
+    v.flag("merge_revisits", l.merge_revisits);
     visit_matching(v, "matching", l.match);
     v.integer("min_matches", l.min_matches, std::size_t{3}, kMaxCount);
     visit_ransac(v, "ransac", l.ransac);

@@ -133,8 +133,8 @@ pipeline::StepResult LoopClosingEstimator::after_filter_step(
   step.ms_per_stage.emplace_back("loop_optimization", optimize_ms);
   StepRecord record{std::nullopt, step.timestamp, step.T_world_cam, step.T_world_cam};
   if (!loop_.keyframes().empty()) {
-    record.node = loop_.keyframes().size() - 1;
-    record.T_node_cam =
+    record.keyframe = loop_.keyframes().size() - 1;
+    record.T_keyframe_cam =
         core::compose(core::inverse(loop_.keyframes().back().T_world_cam), step.T_world_cam);
   }
   steps_.push_back(record);
@@ -169,7 +169,8 @@ io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
   trajectory.reserve(steps_.size());
   for (const StepRecord& s : steps_) {
     const core::Pose T_world_cam =
-        s.node ? core::compose(graph.pose(*s.node), s.T_node_cam) : s.T_node_cam;
+        s.keyframe ? core::compose(loop_.keyframe_pose(*s.keyframe, graph), s.T_keyframe_cam)
+                   : s.T_keyframe_cam;
     trajectory.push_back({s.timestamp, T_world_cam});
   }
   return trajectory;

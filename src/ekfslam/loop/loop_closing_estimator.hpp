@@ -1,7 +1,7 @@
 #pragma once
 // `ekf-fr-lc`: ekf-fr with loop closure over keyframes (docs/loop_closure.md). The filter
 // runs unchanged; every KeyframeConfig::translation_m / rotation_rad of online motion the
-// step's keypoints become a keyframe, a node of the pose graph (loop_closure.hpp) linked to
+// step's keypoints become a keyframe, a pose of the pose graph (loop_closure.hpp) linked to
 // the previous one by the filter process's covariance of the increment (process_link.hpp;
 // across a reset compounded with the reset's link). The reported pose is the filter's
 // corrected through the latest keyframe: T_world_cam = correction ∘ T_world_cam_filter,
@@ -78,10 +78,10 @@ class LoopClosingEstimator : public pipeline::Estimator {
   /// process's anchor, with its covariance.
   std::optional<RelativePose> last_keyframe_to_anchor_;
   struct StepRecord {
-    std::optional<std::size_t> node;  ///< its latest keyframe (none before the first)
+    std::optional<std::size_t> keyframe;  ///< its latest keyframe (none before the first)
     double timestamp = 0.0;
-    core::Pose T_node_cam;   ///< online, relative to that keyframe (or the world before it)
-    core::Pose T_world_cam;  ///< online
+    core::Pose T_keyframe_cam;  ///< online, relative to that keyframe (or the world before it)
+    core::Pose T_world_cam;     ///< online
   };
   std::vector<StepRecord> steps_;
   std::vector<LoopCandidate> candidates_;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/error.hpp"
@@ -100,12 +101,17 @@ LoopClosure::LoopClosure(const LoopClosureConfig& config, std::uint64_t seed)
                     : 0.0;
 }
 
+core::Pose LoopClosure::keyframe_pose(std::size_t keyframe, const PoseGraph& graph) const {
+  const Placement& p = placements_.at(keyframe);
+  return p.merged ? core::compose(graph.pose(p.node), p.offset.T_a_b) : graph.pose(p.node);
+}
+
 core::Pose LoopClosure::correction() const {
   if (keyframes_.empty()) {
     return {};
   }
   const std::size_t last = keyframes_.size() - 1;
-  return core::compose(graph_.pose(last), core::inverse(keyframes_[last].T_world_cam));
+  return core::compose(keyframe_pose(last, graph_), core::inverse(keyframes_[last].T_world_cam));
 }
 
 std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Mat6& C_previous) {
@@ -114,29 +120,34 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
   keyframe.id = id;
   keyframe_bytes_ += keyframe.memory_bytes();
   if (id == 0) {
-    graph_.add_node(keyframe.T_world_cam);  // node 0: fixed, the gauge
+    placements_.push_back(Placement{graph_.add_node(keyframe.T_world_cam)});  // node 0: fixed
     keyframes_.push_back(std::move(keyframe));
     return {};
   }
   // The odometry edge: the online relative pose, and in the graph where the (optimized)
-  // chain puts the new keyframe.
+  // chain puts the new keyframe. From a merged keyframe the edge starts at its node, through
+  // its offset, and carries the loop it was merged by (robust, as a loop edge).
   RelativePose link;
   link.T_a_b = core::compose(core::inverse(keyframes_.back().T_world_cam), keyframe.T_world_cam);
   link.covariance = usable_covariance(0.5 * (C_previous + C_previous.transpose()));
-  graph_.add_node(core::compose(graph_.pose(id - 1), link.T_a_b));
-  graph_.add_edge(
-      {id - 1, id, link.T_a_b, information_from_covariance(link.covariance), EdgeKind::odometry});
+  const Placement previous = placements_.back();
+  const RelativePose in = previous.merged ? compose(previous.offset, link) : link;
+  const std::size_t node = graph_.add_node(core::compose(graph_.pose(previous.node), in.T_a_b));
+  graph_.add_edge({previous.node, node, in.T_a_b, information_from_covariance(in.covariance),
+                   previous.merged ? EdgeKind::loop : EdgeKind::odometry});
+  placements_.push_back(Placement{node});
   links_.push_back(link);
   keyframes_.push_back(std::move(keyframe));
 
   std::vector<LoopCandidate> candidates;
   bool solve = false;
   std::size_t accepted_here = 0;
+  Mat6 C_loop = Mat6::Identity();
   for (const Reachable& r : reachable_keyframes()) {
     if (accepted_here == config_.max_loops_per_keyframe) {
       break;
     }
-    LoopCandidate c = test_candidate(r);
+    LoopCandidate c = test_candidate(r, C_loop);
     if (c.accepted()) {  // test_candidate added its loop edge
       ++accepted_;
       ++accepted_here;
@@ -144,28 +155,69 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
     }
     candidates.push_back(c);
   }
+  handle_revisit(candidates, in, C_loop);
   if (solve) {
     optimize();
   }
-  release_if_revisit(candidates);
   return candidates;
 }
 
-void LoopClosure::release_if_revisit(const std::vector<LoopCandidate>& candidates) {
+void LoopClosure::handle_revisit(const std::vector<LoopCandidate>& candidates,
+                                 const RelativePose& in, const Mat6& C_loop) {
   if (!config_.release_revisits) {
     return;
   }
-  const bool revisit =
-      std::any_of(candidates.begin(), candidates.end(), [&](const LoopCandidate& c) {
-        return c.accepted() && !moved_enough(core::Pose{}, c.T_earlier_later, config_.keyframes);
-      });
-  if (revisit) {
-    Keyframe& newest = keyframes_.back();
-    keyframe_bytes_ -= newest.memory_bytes();
-    newest.release_appearance();
-    keyframe_bytes_ += newest.memory_bytes();
-    ++released_;
+  const auto is_revisit = [&](const LoopCandidate& c) {
+    return c.accepted() && !moved_enough(core::Pose{}, c.T_earlier_later, config_.keyframes);
+  };
+  const auto revisit = std::find_if(candidates.begin(), candidates.end(), is_revisit);
+  if (revisit == candidates.end()) {
+    return;
   }
+  Keyframe& newest = keyframes_.back();
+  keyframe_bytes_ -= newest.memory_bytes();
+  newest.release_appearance();
+  keyframe_bytes_ += newest.memory_bytes();
+  ++released_;
+  const auto accepted = std::count_if(candidates.begin(), candidates.end(),
+                                      [](const LoopCandidate& c) { return c.accepted(); });
+  if (config_.merge_revisits && accepted == 1) {
+    merge_newest(*revisit, in, C_loop);
+  }
+}
+
+void LoopClosure::merge_newest(const LoopCandidate& c, const RelativePose& in, const Mat6& C_loop) {
+  // The newest node's edges are the last two: `in` from the previous keyframe's node, and
+  // the loop from the earlier keyframe's node (an own node: it had keypoints).
+  const std::size_t newest = keyframes_.size() - 1;
+  const std::size_t from = placements_[newest - 1].node;
+  const std::size_t to = placements_.at(c.earlier).node;
+  if (placements_[c.earlier].merged || placements_[newest].node + 1 != graph_.node_count() ||
+      graph_.edges().size() < 2 || graph_.edges().back().kind != EdgeKind::loop) {
+    throw std::logic_error("LoopClosure::merge_newest: the newest keyframe is not mergeable");
+  }
+  graph_.pop_edge();  // the loop
+  graph_.pop_edge();  // in
+  graph_.pop_node();
+  const RelativePose loop{c.T_earlier_later, C_loop};
+  placements_[newest] = {to, loop, true};
+  ++merged_;
+  if (from == to) {
+    return;  // the previous keyframe is at this place too: nothing links two nodes
+  }
+  const RelativePose edge = compose(in, invert(loop));
+  const Mat6 information = information_from_covariance(usable_covariance(edge.covariance));
+  const auto key = std::make_pair(from, to);
+  const auto found = merged_edges_.find(key);
+  if (found == merged_edges_.end()) {
+    merged_edges_.emplace(key, graph_.edges().size());
+    graph_.add_edge({from, to, edge.T_a_b, information, EdgeKind::loop});
+    return;
+  }
+  PoseGraphEdge fused = graph_.edges()[found->second];
+  fuse_measurements(fused.T_from_to, fused.information, edge.T_a_b, information);
+  graph_.set_edge_measurement(found->second, fused.T_from_to, fused.information);
+  fused_since_solve_ = true;
 }
 
 std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
@@ -176,7 +228,7 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
   if (j < config_.min_keyframe_separation) {
     return reachable;
   }
-  const core::Pose T_world_j = graph_.pose(j);
+  const core::Pose T_world_j = keyframe_pose(j, graph_);
   const double r2 = config_.view_radius_m * config_.view_radius_m;
   core::Pose T_i_j;  // identity at i = j
   Mat6 C_i_j = Mat6::Zero();
@@ -186,7 +238,8 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
     if (i + config_.min_keyframe_separation > j || !keyframes_[i].has_appearance()) {
       continue;  // too near along the chain, or a released revisit
     }
-    const core::Pose T_predicted = core::compose(core::inverse(graph_.pose(i)), T_world_j);
+    const core::Pose T_predicted =
+        core::compose(core::inverse(keyframe_pose(i, graph_)), T_world_j);
     const Mat6 C_chain = config_.chain_covariance_scale * C_i_j;
     const Mat3 C_reach = C_chain.topLeftCorner<3, 3>() + r2 * Mat3::Identity();
     const double d2 = mahalanobis2<3>(T_predicted.t, C_reach);
@@ -217,7 +270,7 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
   return chosen;
 }
 
-LoopCandidate LoopClosure::test_candidate(const Reachable& r) {
+LoopCandidate LoopClosure::test_candidate(const Reachable& r, Mat6& C_loop_out) {
   const Keyframe& earlier = keyframes_[r.earlier];
   const Keyframe& later = keyframes_.back();
   LoopCandidate c;
@@ -279,8 +332,8 @@ LoopCandidate LoopClosure::test_candidate(const Reachable& r) {
   }
   const Mat6 C_loop = usable_covariance(core::minimal_pose_covariance(ransac.T_dst_src.q, *Q));
   // The NIS of the loop constraint against the graph's prediction (edge coordinates).
-  const core::Pose T_predicted =
-      core::compose(core::inverse(graph_.pose(earlier.id)), graph_.pose(later.id));
+  const core::Pose T_predicted = core::compose(core::inverse(keyframe_pose(earlier.id, graph_)),
+                                               keyframe_pose(later.id, graph_));
   const Vec6 e = core::minimal_pose_error(ransac.T_dst_src, T_predicted);
   c.nis = mahalanobis2<6>(e, r.C_chain + C_loop);
   c.graph_nis = mahalanobis2<6>(e, C_loop);
@@ -289,19 +342,22 @@ LoopCandidate LoopClosure::test_candidate(const Reachable& r) {
     return c;
   }
   c.outcome = CandidateOutcome::accepted;
-  graph_.add_edge({earlier.id, later.id, ransac.T_dst_src, information_from_covariance(C_loop),
-                   EdgeKind::loop});
+  graph_.add_edge({node_of(earlier.id), node_of(later.id), ransac.T_dst_src,
+                   information_from_covariance(C_loop), EdgeKind::loop});
+  C_loop_out = C_loop;
   return c;
 }
 
 void LoopClosure::optimize() {
   optimizations_.push_back(solve_with_new_loops(graph_, unsolved_edges_from_, config_.graph));
   unsolved_edges_from_ = graph_.edges().size();
+  fused_since_solve_ = false;
 }
 
 bool LoopClosure::has_waiting_loops() const {
   const std::vector<PoseGraphEdge>& edges = graph_.edges();
-  return std::any_of(edges.begin() + static_cast<std::ptrdiff_t>(unsolved_edges_from_), edges.end(),
+  return fused_since_solve_ ||
+         std::any_of(edges.begin() + static_cast<std::ptrdiff_t>(unsolved_edges_from_), edges.end(),
                      [](const PoseGraphEdge& e) { return e.kind == EdgeKind::loop; });
 }
 

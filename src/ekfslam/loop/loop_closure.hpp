@@ -8,12 +8,17 @@
 // nearest descriptor matches of their keypoints, and (3) verified: 3-D 3-point RANSAC
 // (frontend/rigid_ransac.hpp) on the matched points in the two camera frames, with enough
 // inliers and a loop constraint whose NIS against the graph's prediction passes χ²₆. An
-// accepted loop is a loop edge (robust loss), and the graph is optimized at once.
+// accepted loop is a loop edge (robust loss); the graph is solved when the loop disagrees
+// with it beyond the loop's own noise. A revisit (a loop to an earlier keyframe within the
+// keyframe spacing) gets no node of its own: it becomes a pose on the earlier keyframe's node
+// (LoopClosureConfig::merge_revisits), so the graph grows with the places, not the laps.
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ekfslam/core/pose.hpp"
@@ -39,7 +44,7 @@ const char* to_string(CandidateOutcome outcome);
 
 /// One candidate pair and what became of it (a line of loops.jsonl).
 struct LoopCandidate {
-  std::size_t earlier = 0;  ///< keyframe ids (graph nodes)
+  std::size_t earlier = 0;  ///< keyframe ids (LoopClosure::node_of: their graph nodes)
   std::size_t later = 0;
   std::size_t earlier_step = 0;  ///< their steps in the run
   std::size_t later_step = 0;
@@ -60,11 +65,12 @@ class LoopClosure {
  public:
   LoopClosure(const LoopClosureConfig& config, std::uint64_t seed);
 
-  /// Adds a keyframe (its id is set to its node) linked to the previous one by their online
-  /// relative pose with covariance `C_previous` over [δt (previous frame); δθ] (ignored for
-  /// the first keyframe: node 0, fixed; replaced by 1 m² / 1 rad² when not positive
-  /// definite), tests it against the earlier keyframes and optimizes the graph when a loop
-  /// is accepted. Returns every candidate examined (the max_candidates most reachable).
+  /// Adds a keyframe (its id is set to its index in keyframes()) linked to the previous one by
+  /// their online relative pose with covariance `C_previous` over [δt (previous frame); δθ]
+  /// (ignored for the first keyframe: node 0, fixed; replaced by 1 m² / 1 rad² when not
+  /// positive definite), tests it against the earlier keyframes, merges it into the earlier
+  /// keyframe's node when it is a revisit and solves the graph when a loop disagrees with it.
+  /// Returns every candidate examined (the max_candidates most reachable).
   std::vector<LoopCandidate> add_keyframe(Keyframe keyframe, const Mat6& C_previous);
 
   /// T_world_corrected = correction() ∘ T_world_online after the last keyframe: its
@@ -73,8 +79,14 @@ class LoopClosure {
 
   const LoopClosureConfig& config() const { return config_; }
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
-  /// Node i is keyframe i: the graph as the online estimate uses it (loops that agreed with it
-  /// within their noise wait for the next solve, LoopClosureConfig::solve_probability).
+  /// The graph node keyframe `keyframe` is a pose on: its own, or an earlier keyframe's when
+  /// it was merged into it (LoopClosureConfig::merge_revisits).
+  std::size_t node_of(std::size_t keyframe) const { return placements_.at(keyframe).node; }
+  /// Keyframe `keyframe`'s pose in `graph` (graph() or final_graph()): its node's pose, ∘ its
+  /// offset from that node when it was merged.
+  core::Pose keyframe_pose(std::size_t keyframe, const PoseGraph& graph) const;
+  /// The graph as the online estimate uses it (loops that agreed with it within their noise
+  /// wait for the next solve, LoopClosureConfig::solve_probability).
   const PoseGraph& graph() const { return graph_; }
   /// Whether loop edges wait for a solve.
   bool has_waiting_loops() const;
@@ -91,6 +103,8 @@ class LoopClosure {
   std::size_t reachable_pairs() const { return reachable_; }
   /// Keyframes that released their keypoints at a revisit (LoopClosureConfig::release_revisits).
   std::size_t released_keyframes() const { return released_; }
+  /// Keyframes merged into an earlier one's node (LoopClosureConfig::merge_revisits).
+  std::size_t merged_keyframes() const { return merged_; }
 
  private:
   struct Reachable {
@@ -99,20 +113,41 @@ class LoopClosure {
     double angle_rad = 0.0;
     Mat6 C_chain;
   };
+  /// Where a keyframe is in the graph: on its own node (offset the identity, exact), or merged
+  /// into an earlier keyframe's node at the loop's relative pose with its covariance.
+  struct Placement {
+    std::size_t node = 0;
+    RelativePose offset{core::Pose{}, Mat6::Zero()};
+    bool merged = false;
+  };
   /// The earlier keyframes that pass the reachability gate, most reachable first.
   std::vector<Reachable> reachable_keyframes();
-  LoopCandidate test_candidate(const Reachable& r);
+  /// Tests a candidate; when it is accepted, adds its loop edge and sets C_loop to its
+  /// covariance.
+  LoopCandidate test_candidate(const Reachable& r, Mat6& C_loop);
   /// Solves the graph, the edges from unsolved_edges_from_ on taken as new.
   void optimize();
-  /// Releases the newest keyframe's keypoints when one of its accepted `candidates` shows it
-  /// at an earlier keyframe's place (LoopClosureConfig::release_revisits).
-  void release_if_revisit(const std::vector<LoopCandidate>& candidates);
+  /// When the newest keyframe's only accepted loop (of `candidates`, covariance C_loop)
+  /// shows it at an earlier keyframe's place: releases its keypoints
+  /// (LoopClosureConfig::release_revisits) and merges it into that keyframe's node
+  /// (merge_revisits). `in` is the edge into its node.
+  void handle_revisit(const std::vector<LoopCandidate>& candidates, const RelativePose& in,
+                      const Mat6& C_loop);
+  /// Replaces the newest keyframe's node, whose edges are `in` and the accepted loop `c`, by a
+  /// pose on the earlier keyframe's node; `in` composed with the loop becomes an edge into
+  /// that node (fused with an earlier such edge between the same nodes).
+  void merge_newest(const LoopCandidate& c, const RelativePose& in, const Mat6& C_loop);
 
   LoopClosureConfig config_;
   core::RandomSource rng_;
   PoseGraph graph_;
   std::vector<Keyframe> keyframes_;
-  std::vector<RelativePose> links_;  ///< links_[i]: keyframe i → i + 1 (online), covariance
+  std::vector<Placement> placements_;  ///< placements_[i]: keyframe i's
+  std::vector<RelativePose> links_;    ///< links_[i]: keyframe i → i + 1 (online), covariance
+  /// The edges made by merges, by their (from, to) nodes: where the next such edge is fused.
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> merged_edges_;
+  std::size_t merged_ = 0;
+  bool fused_since_solve_ = false;  ///< an edge was fused since the last solve
   std::size_t accepted_ = 0;
   std::vector<PoseGraphSummary> optimizations_;
   std::size_t keyframe_bytes_ = 0;

@@ -86,6 +86,13 @@ struct LoopClosureConfig {
   /// its keypoints and stays a pose in the graph; later keyframes are compared with the
   /// earlier one. false keeps every keyframe's keypoints.
   bool release_revisits = true;
+  /// One node per place (bounded cost): a released revisit is not a node of its own but a
+  /// pose on the earlier keyframe's node, by the loop's verified relative pose; the edge
+  /// into it, composed with the loop, links the previous keyframe's node to that node, and
+  /// the next keyframe's edge starts from there (docs/loop_closure.md, "One node per
+  /// place"). Composed edges between the same two nodes are fused into one. Acts on the
+  /// revisits release_revisits releases (none when it is false). false: a node per keyframe.
+  bool merge_revisits = true;
 };
 
 }  // namespace ekfslam::loop

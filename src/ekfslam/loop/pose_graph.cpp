@@ -3,7 +3,9 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "ekfslam/core/error.hpp"
@@ -74,6 +76,37 @@ void PoseGraph::set_fixed(std::size_t node, bool fixed) {
 
 void PoseGraph::set_pose(std::size_t node, const core::Pose& T_world_node) {
   poses_.at(node) = T_world_node;
+}
+
+void PoseGraph::set_edge_measurement(std::size_t edge, const core::Pose& T_from_to,
+                                     const Mat6& information) {
+  PoseGraphEdge& e = edges_.at(edge);
+  if (!symmetric_positive_definite(information)) {
+    throw InputError("pose graph: edge " + std::to_string(e.from) + " -> " + std::to_string(e.to) +
+                     ": information not symmetric positive definite");
+  }
+  e.T_from_to = T_from_to;
+  e.information = information;
+}
+
+void PoseGraph::pop_edge() {
+  if (edges_.empty()) {
+    throw std::logic_error("pose graph: no edge to remove");
+  }
+  edges_.pop_back();
+}
+
+void PoseGraph::pop_node() {
+  if (poses_.empty()) {
+    throw std::logic_error("pose graph: no node to remove");
+  }
+  const std::size_t last = poses_.size() - 1;
+  if (std::any_of(edges_.begin(), edges_.end(),
+                  [&](const PoseGraphEdge& e) { return e.from == last || e.to == last; })) {
+    throw std::logic_error("pose graph: node " + std::to_string(last) + " still has edges");
+  }
+  poses_.pop_back();
+  fixed_.pop_back();
 }
 
 double PoseGraph::edge_chi2(std::size_t edge) const {

@@ -51,6 +51,12 @@ class PoseGraph {
   void set_pose(std::size_t node, const core::Pose& T_world_node);
   const std::vector<PoseGraphEdge>& edges() const { return edges_; }
   void set_edge_robust(std::size_t edge, bool robust) { edges_.at(edge).robust = robust; }
+  /// Replaces an edge's measurement and information (checked as add_edge's).
+  void set_edge_measurement(std::size_t edge, const core::Pose& T_from_to, const Mat6& information);
+  /// Removes the last edge; the last node, which must have no edge left. Throw
+  /// std::logic_error otherwise (or when there is none).
+  void pop_edge();
+  void pop_node();
 
   /// eᵀ Ω e of edge `edge` at the current poses (its squared Mahalanobis error, χ²₆ for a
   /// consistent measurement at the optimum).

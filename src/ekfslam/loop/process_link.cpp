@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "ekfslam/core/error.hpp"
 #include "ekfslam/core/pose_error.hpp"
 #include "ekfslam/core/quaternion.hpp"
 
@@ -76,6 +77,43 @@ Mat6 covariance_between(const core::Pose& T_a_i, const Mat6& C_ai, const core::P
            eigen.eigenvectors().transpose();
   add_floor(C, floor_sigma_t, floor_sigma_r);
   return 0.5 * (C + C.transpose());
+}
+
+Mat6 inverse_covariance(const core::Pose& T_a_b, const Mat6& C_ab) {
+  // T_b_a = (−Rᵀ t, q*); with T_a_b ⊕ δ = (t + δt, q ⊗ exp(δθ)):
+  //   δt_ba = −Rᵀ δt + [t_ba]× δθ,   δθ_ba = −R δθ.
+  const Mat3 R = T_a_b.rotation();
+  const Vec3 t_ba = -R.transpose() * T_a_b.t;
+  Mat6 J = Mat6::Zero();
+  J.topLeftCorner<3, 3>() = -R.transpose();
+  J.topRightCorner<3, 3>() = core::skew(t_ba);
+  J.bottomRightCorner<3, 3>() = -R;
+  const Mat6 C = J * C_ab * J.transpose();
+  return 0.5 * (C + C.transpose());
+}
+
+RelativePose compose(const RelativePose& a_b, const RelativePose& b_c) {
+  return {core::compose(a_b.T_a_b, b_c.T_a_b),
+          compound_covariance(a_b.T_a_b, a_b.covariance, b_c.T_a_b, b_c.covariance)};
+}
+
+RelativePose invert(const RelativePose& a_b) {
+  return {core::inverse(a_b.T_a_b), inverse_covariance(a_b.T_a_b, a_b.covariance)};
+}
+
+void fuse_measurements(core::Pose& T_a, Mat6& information_a, const core::Pose& T_b,
+                       const Mat6& information_b) {
+  const Mat6 information =
+      0.5 * (information_a + information_b + (information_a + information_b).transpose());
+  const Eigen::LLT<Mat6> llt(information);
+  if (!information.allFinite() || llt.info() != Eigen::Success) {
+    throw InputError("fuse_measurements: the information is not positive definite");
+  }
+  const Vec6 delta = core::minimal_pose_error(T_a, T_b);
+  const Vec6 step = llt.solve(information_b * delta);
+  T_a = {T_a.t + step.head<3>(), core::quat_normalize(core::quat_multiply(
+                                     T_a.q, core::quat_from_rotation_vector(step.tail<3>())))};
+  information_a = information;
 }
 
 }  // namespace ekfslam::loop

@@ -52,4 +52,19 @@ Mat6 covariance_between(const core::Pose& T_a_i, const Mat6& C_ai, const core::P
 /// `fallback`: what every edge of the pose graph gets, so that its information exists.
 Mat6 usable_covariance(const Mat6& C, const Mat6& fallback = Mat6::Identity());
 
+/// First-order covariance of T_b_a = T_a_b⁻¹ over [δt (frame b); δθ] from that of T_a_b.
+Mat6 inverse_covariance(const core::Pose& T_a_b, const Mat6& C_ab);
+
+/// T_a_c = T_a_b ∘ T_b_c with compound_covariance (the two independent).
+RelativePose compose(const RelativePose& a_b, const RelativePose& b_c);
+/// T_b_a with inverse_covariance.
+RelativePose invert(const RelativePose& a_b);
+
+/// Two independent measurements of one relative pose, T_a_b (information Ω_a) and T_b
+/// (Ω_b), as one: Ω = Ω_a + Ω_b and T = T_a ⊕ Ω⁻¹ Ω_b δ with δ = T_b ⊖ T_a in the minimal
+/// coordinates of core::minimal_pose_error (the information-weighted mean, linearized at T_a).
+/// Throws InputError when Ω is not positive definite.
+void fuse_measurements(core::Pose& T_a, Mat6& information_a, const core::Pose& T_b,
+                       const Mat6& information_b);
+
 }  // namespace ekfslam::loop

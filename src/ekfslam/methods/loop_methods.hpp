@@ -2,6 +2,7 @@
 // Loop closure as methods.hpp sees it: loop_methods.cpp when ekfslam is built with it
 // (EKFSLAM_BUILD_LOOP, Ceres), without_loop.cpp (no method) otherwise.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -29,6 +30,15 @@ namespace ekfslam::methods {
 /// what summary.json gets under "loop", or null for the other methods.
 nlohmann::json write_method_outputs(const pipeline::Estimator& estimator,
                                     const std::filesystem::path& dir);
+
+/// The size of a method's pose graph so far (ekf-fr-lc).
+struct GraphSize {
+  std::size_t keyframes = 0;
+  std::size_t nodes = 0;
+  std::size_t edges = 0;
+};
+/// std::nullopt for the methods without one.
+[[nodiscard]] std::optional<GraphSize> graph_size(const pipeline::Estimator& estimator);
 
 /// After the run, the trajectory the method optimized (ekf-fr-lc: one pose per processed
 /// step, trajectory_optimized.txt); std::nullopt for the other methods.

@@ -18,6 +18,10 @@ nlohmann::json write_method_outputs(const pipeline::Estimator&, const std::files
   return nullptr;
 }
 
+std::optional<GraphSize> graph_size(const pipeline::Estimator&) {
+  return std::nullopt;
+}
+
 std::optional<io::Trajectory> optimized_trajectory(const pipeline::Estimator&) {
   return std::nullopt;
 }
