@@ -6,16 +6,20 @@
 // the run (docs/robustness.md, "Long runs"). With ekf-fr-lc also its loop closure's wall ms
 // per frame, detection (keyframes, candidates, verification) and the pose graph's solves
 // apart, the block's worst step of solves, and the pose graph's keyframes, nodes and edges
-// at the block's end (docs/loop_closure.md).
+// at the block's end (docs/loop_closure.md). For every method the RMS error of the reported
+// positions over the block against the truth (`pos_rmse` [m]; the run starts at the true pose).
 //
 //   build/bench/long_run [--frames 20000] [--block 1000] [--scenario paper-indoor-7]
-//                        [--method ekf-fr] [--config FILE] [--seed 0]
+//                        [--method ekf-fr] [--config FILE] [--seed 0] [--out DIR]
+// (ekf-fr-lc streams loops.jsonl into DIR as it runs, as `ekfslam run` does).
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -37,6 +41,7 @@ struct Options {
   std::string scenario = "paper-indoor-7";
   std::string method = "ekf-fr";
   std::string config_file;
+  std::string out;  ///< where a method writes the run files it writes as it goes
   std::uint64_t seed = 0;
 };
 
@@ -51,8 +56,11 @@ struct Block {
   double loop_detection_ms = 0.0;  ///< ekf-fr-lc's stages (wall ms), 0 for the others
   double loop_optimization_ms = 0.0;
   double loop_optimization_max_ms = 0.0;  ///< the block's worst step
+  double squared_error_sum = 0.0;         ///< of the reported positions against the truth
 
-  void add(const pipeline::StepResult& step, double cpu_ms, double frame_render_ms) {
+  void add(const pipeline::StepResult& step, double cpu_ms, double frame_render_ms,
+           const core::Pose& T_world_cam_true) {
+    squared_error_sum += (step.T_world_cam.t - T_world_cam_true.t).squaredNorm();
     for (const auto& [stage, ms] : step.ms_per_stage) {
       if (stage == "loop_detection") {
         loop_detection_ms += ms;
@@ -73,21 +81,22 @@ struct Block {
 };
 
 void print_header() {
-  std::printf("%8s %6s %14s %10s %8s %9s %9s %8s %7s %8s %8s %8s %9s %7s %7s\n", "frames", "laps",
-              "cpu_ms/frame", "render_ms", "rss_MiB", "peak_MiB", "map_mean", "map_max", "resets",
-              "loop_ms", "opt_ms", "opt_max", "keyframes", "nodes", "edges");
+  std::printf("%8s %6s %14s %10s %8s %9s %9s %8s %7s %8s %8s %8s %8s %9s %7s %7s\n", "frames",
+              "laps", "cpu_ms/frame", "render_ms", "rss_MiB", "peak_MiB", "map_mean", "map_max",
+              "resets", "loop_ms", "opt_ms", "opt_max", "pos_rmse", "keyframes", "nodes", "edges");
 }
 
 void print_block(std::size_t frames_done, double laps, const Block& block,
                  const std::optional<methods::GraphSize>& graph) {
   const core::ProcessMemory memory = core::process_memory();
   const double n = static_cast<double>(std::max<std::size_t>(block.frames, 1));
-  std::printf(
-      "%8zu %6.1f %14.2f %10.2f %8.1f %9.1f %9.1f %8zu %7zu %8.2f %8.2f %8.1f", frames_done, laps,
-      block.estimator_cpu_ms / n, block.render_ms / n, static_cast<double>(memory.rss_kib) / 1024.0,
-      static_cast<double>(memory.peak_rss_kib) / 1024.0,
-      static_cast<double>(block.map_size_sum) / n, block.map_size_max, block.resets,
-      block.loop_detection_ms / n, block.loop_optimization_ms / n, block.loop_optimization_max_ms);
+  std::printf("%8zu %6.1f %14.2f %10.2f %8.1f %9.1f %9.1f %8zu %7zu %8.2f %8.2f %8.1f %8.3f",
+              frames_done, laps, block.estimator_cpu_ms / n, block.render_ms / n,
+              static_cast<double>(memory.rss_kib) / 1024.0,
+              static_cast<double>(memory.peak_rss_kib) / 1024.0,
+              static_cast<double>(block.map_size_sum) / n, block.map_size_max, block.resets,
+              block.loop_detection_ms / n, block.loop_optimization_ms / n,
+              block.loop_optimization_max_ms, std::sqrt(block.squared_error_sum / n));
   if (graph) {
     std::printf(" %9zu %7zu %7zu\n", graph->keyframes, graph->nodes, graph->edges);
   } else {
@@ -105,6 +114,12 @@ int run(const Options& opt) {
       opt.config_file.empty() ? config::Config{} : config::load_config(opt.config_file);
   const auto estimator =
       methods::make_estimator(opt.method, cfg.method, renderer.pose(0).T_world_cam, opt.seed);
+  // As `ekfslam run` does: ekf-fr-lc streams its loop candidates to loops.jsonl.
+  const std::filesystem::path out =
+      opt.out.empty() ? std::filesystem::temp_directory_path() / "ekfslam_long_run"
+                      : std::filesystem::path(opt.out);
+  std::filesystem::create_directories(out);
+  methods::start_method_outputs(*estimator, out);
   const double frames_per_lap = static_cast<double>(renderer.loop().size() - 1);
   std::printf("%s (%s) on %s: %zu frames, %.0f a lap, blocks of %zu\n", opt.method.c_str(),
               opt.config_file.empty() ? "default config" : opt.config_file.c_str(),
@@ -117,7 +132,7 @@ int run(const Options& opt) {
     const double render_ms = core::ms_since(render_start);
     const double cpu_start = core::thread_cpu_ms();
     const pipeline::StepResult step = estimator->process(frame);
-    block.add(step, core::thread_cpu_ms() - cpu_start, render_ms);
+    block.add(step, core::thread_cpu_ms() - cpu_start, render_ms, renderer.pose(k).T_world_cam);
     if (block.frames == opt.block || k + 1 == opt.frames) {
       print_block(k + 1, static_cast<double>(k + 1) / frames_per_lap, block,
                   methods::graph_size(*estimator));
@@ -144,6 +159,9 @@ int main(int argc, char** argv) {
   app.add_option("--method", opt.method, "Estimator")
       ->check(CLI::IsMember(methods::method_names()))
       ->capture_default_str();
+  app.add_option("--out", opt.out,
+                 "Folder for the files a method writes as it runs (ekf-fr-lc: loops.jsonl); "
+                 "default: ekfslam_long_run in the temporary folder");
   app.add_option("--config", opt.config_file, "YAML configuration file (ekfslam config --dump)")
       ->check(CLI::ExistingFile);
   app.add_option("--seed", opt.seed, "Seed of the sensor noise and the estimator")

@@ -159,6 +159,7 @@ int run_run(const RunOptions& opt) {
   const auto estimator = methods::make_estimator(opt.method, cfg.method, T0, opt.seed);
 
   pipeline::RunWriter writer(opt.out);
+  methods::start_method_outputs(*estimator, opt.out);  // ekf-fr-lc: loops.jsonl as it goes
   std::vector<pipeline::RunObserver*> observers = {&writer};
   std::optional<viz::OverlayRecorder> recorder;
   if (!opt.overlay.video.empty() || !opt.overlay.png_dir.empty()) {

@@ -10,7 +10,11 @@
 #include <Eigen/Cholesky>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
+#include "ekfslam/core/error.hpp"
 #include "ekfslam/frontend/feature_extractor.hpp"
 #include "ekfslam/loop/loop_outputs.hpp"
 #include "ekfslam/sim/wall_scene.hpp"
@@ -30,11 +34,21 @@ TEST(LoopClosingEstimator, KeyframesAcrossResetsAndWithoutLoopsItIsEkfFr) {
   LoopClosureConfig config;
   config.keyframes.translation_m = 0.02;  // the wall's steps are short: a keyframe every few
   LoopClosingEstimator lc({}, ekf, config, truth.front().T_world_cam, 3);
+  // The same run with its candidates streamed to loops.jsonl as they come.
+  const std::filesystem::path streamed_dir =
+      std::filesystem::temp_directory_path() / "ekfslam_test_loop_streamed";
+  std::filesystem::remove_all(streamed_dir);
+  std::filesystem::create_directories(streamed_dir);
+  LoopClosingEstimator streamed({}, ekf, config, truth.front().T_world_cam, 3);
+  stream_loop_candidates(streamed_dir, streamed);
+  EXPECT_TRUE(streamed.has_candidate_sink());
+  EXPECT_FALSE(lc.has_candidate_sink());
   std::size_t resets = 0;
   std::vector<pipeline::StepResult> fr_steps, lc_steps;
   for (const io::Frame& frame : frames) {
     fr_steps.push_back(ekf_fr.process(frame));
     lc_steps.push_back(lc.process(frame));
+    static_cast<void>(streamed.process(frame));
     resets += lc_steps.back().filter->reset ? 1 : 0;
   }
   ASSERT_GT(resets, 0u);
@@ -96,7 +110,22 @@ TEST(LoopClosingEstimator, KeyframesAcrossResetsAndWithoutLoopsItIsEkfFr) {
   for (const char* file : {"trajectory_optimized.txt", "loops.jsonl", "graph.g2o"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
   }
+  // Streamed, the candidates are not kept, and the file is the one written at the end.
+  ASSERT_GT(lc.candidates().size(), 0u);
+  EXPECT_EQ(lc.candidate_count(), lc.candidates().size());
+  EXPECT_EQ(streamed.candidate_count(), lc.candidate_count());
+  EXPECT_TRUE(streamed.candidates().empty());
+  const nlohmann::json streamed_summary = write_loop_outputs(streamed_dir, streamed);
+  EXPECT_EQ(streamed_summary["candidates"], summary["candidates"]);
+  const auto read = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(read(streamed_dir / "loops.jsonl"), read(dir / "loops.jsonl"));
+  EXPECT_FALSE(read(dir / "loops.jsonl").empty());
+  std::filesystem::remove_all(streamed_dir);
   std::filesystem::remove_all(dir);
+  EXPECT_THROW(stream_loop_candidates(dir / "missing" / "folder", streamed), InputError);
   if (loop.accepted_loops() == 0) {
     for (std::size_t k = 0; k < frames.size(); ++k) {
       EXPECT_LT((lc_steps[k].T_world_cam.t - fr_steps[k].T_world_cam.t).norm(), 1e-12) << k;

@@ -55,6 +55,7 @@ JobResult run_job(const Sequence& sequence, const Job& job, const RunnerOptions&
     const auto estimator =
         methods::make_estimator(job.method, cfg.method, T0, job.seed.value_or(0));
     pipeline::RunWriter writer(result.run_dir);
+    methods::start_method_outputs(*estimator, result.run_dir);  // ekf-fr-lc: loops.jsonl
     result.summary = pipeline::run_sequence(*dataset, *estimator, all, writer);
     nlohmann::json extra = pipeline::dataset_provenance(*dataset);  // for `ekfslam report`
     extra["seed"] = job.seed ? nlohmann::json(*job.seed) : nlohmann::json(nullptr);

@@ -76,8 +76,8 @@ void LoopClosingEstimator::link_ended_processes() {
   ended_.clear();
 }
 
-void LoopClosingEstimator::add_keyframe(const pipeline::StepResult& step,
-                                        const frontend::FrameFeatures& features) {
+std::vector<LoopCandidate> LoopClosingEstimator::add_keyframe(
+    const pipeline::StepResult& step, const frontend::FrameFeatures& features) {
   const pipeline::FilterProcess running = filter_.current_process();
   const core::Pose T_anchor_cam =
       core::compose(core::inverse(running.T_world_anchor), step.T_world_cam);
@@ -96,12 +96,12 @@ void LoopClosingEstimator::add_keyframe(const pipeline::StepResult& step,
   keyframe.step = steps_.size();
   keyframe.timestamp = step.timestamp;
   keyframe.process = process_;
-  const std::vector<LoopCandidate> found = loop_.add_keyframe(std::move(keyframe), C_previous);
-  candidates_.insert(candidates_.end(), found.begin(), found.end());
+  std::vector<LoopCandidate> found = loop_.add_keyframe(std::move(keyframe), C_previous);
   T_world_last_keyframe_ = step.T_world_cam;
   T_anchor_last_keyframe_ = T_anchor_cam;
   C_anchor_last_keyframe_ = C_anchor_cam;
   last_keyframe_to_anchor_.reset();
+  return found;
 }
 
 pipeline::StepResult LoopClosingEstimator::after_filter_step(
@@ -113,13 +113,18 @@ pipeline::StepResult LoopClosingEstimator::after_filter_step(
       !T_world_last_keyframe_ ||
       moved_enough(*T_world_last_keyframe_, step.T_world_cam, loop_.config().keyframes);
   if (due && features.keypoints.size() >= loop_.config().min_matches) {
-    const std::size_t examined_before = candidates_.size();
-    add_keyframe(step, features);
-    for (std::size_t c = examined_before; c < candidates_.size(); ++c) {
-      if (candidates_[c].accepted()) {
-        step.loops_accepted.push_back(candidates_[c].earlier_step);
+    const std::vector<LoopCandidate> found = add_keyframe(step, features);
+    for (const LoopCandidate& c : found) {
+      if (c.accepted()) {
+        step.loops_accepted.push_back(c.earlier_step);
+      }
+      if (sink_) {
+        sink_(c);
+      } else {
+        candidates_.push_back(c);
       }
     }
+    candidate_count_ += found.size();
   }
   const double ms = core::ms_since(t0);
   loop_ms_ += ms;

@@ -9,8 +9,10 @@
 // accepted). optimized_trajectory() re-expresses every step in its latest keyframe.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ekfslam/frontend/features.hpp"
@@ -42,8 +44,15 @@ class LoopClosingEstimator : public pipeline::Estimator {
   io::Trajectory optimized_trajectory() const;
   /// Every step so far as the filter estimated it, uncorrected: ekf-fr's trajectory.
   io::Trajectory filter_trajectory() const;
-  /// Every loop candidate examined so far (loops.jsonl).
+  /// Every loop candidate examined so far (loops.jsonl), but those handed to a sink.
   const std::vector<LoopCandidate>& candidates() const { return candidates_; }
+  /// Every loop candidate examined from now on goes to `sink` as it is made and is not kept
+  /// (loop_outputs.hpp streams loops.jsonl so; the memory then does not grow with them).
+  using CandidateSink = std::function<void(const LoopCandidate&)>;
+  void set_candidate_sink(CandidateSink sink) { sink_ = std::move(sink); }
+  bool has_candidate_sink() const { return static_cast<bool>(sink_); }
+  /// Candidates examined so far, kept or handed to the sink.
+  std::size_t candidate_count() const { return candidate_count_; }
   const LoopClosure& loop_closure() const { return loop_; }
   /// Milliseconds spent in keyframes, loop detection and optimization (not in the filter's
   /// step).
@@ -63,7 +72,9 @@ class LoopClosingEstimator : public pipeline::Estimator {
   /// The ended processes of this step into the pending edge (from the last keyframe to the
   /// running process's anchor).
   void link_ended_processes();
-  void add_keyframe(const pipeline::StepResult& step, const frontend::FrameFeatures& features);
+  /// Returns the loop candidates the keyframe examined.
+  std::vector<LoopCandidate> add_keyframe(const pipeline::StepResult& step,
+                                          const frontend::FrameFeatures& features);
 
   pipeline::EkfSlamEstimator filter_;
   LoopClosure loop_;
@@ -85,6 +96,8 @@ class LoopClosingEstimator : public pipeline::Estimator {
   };
   std::vector<StepRecord> steps_;
   std::vector<LoopCandidate> candidates_;
+  CandidateSink sink_;
+  std::size_t candidate_count_ = 0;
   double loop_ms_ = 0.0;
 };
 

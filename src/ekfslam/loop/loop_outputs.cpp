@@ -1,6 +1,7 @@
 #include "ekfslam/loop/loop_outputs.hpp"
 
 #include <fstream>
+#include <memory>
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/io/trajectory.hpp"
@@ -35,17 +36,33 @@ nlohmann::json to_json(const LoopCandidate& c) {
   return j;
 }
 
+void stream_loop_candidates(const std::filesystem::path& dir, LoopClosingEstimator& estimator) {
+  const std::filesystem::path path = dir / "loops.jsonl";
+  auto out = std::make_shared<std::ofstream>(path);
+  if (!*out) {
+    throw InputError("cannot write " + path.string());
+  }
+  estimator.set_candidate_sink([out, path](const LoopCandidate& c) {
+    *out << to_json(c).dump() << '\n' << std::flush;
+    if (!*out) {
+      throw InputError("cannot write " + path.string());
+    }
+  });
+}
+
 nlohmann::json write_loop_outputs(const std::filesystem::path& dir,
                                   const LoopClosingEstimator& estimator) {
   io::write_tum_trajectory(dir / "trajectory_optimized.txt", estimator.optimized_trajectory());
   const LoopClosure& loop = estimator.loop_closure();
   write_g2o_file((dir / "graph.g2o").string(), loop.final_graph());  // as trajectory_optimized
-  std::ofstream loops(dir / "loops.jsonl");
-  if (!loops) {
-    throw InputError("cannot write " + (dir / "loops.jsonl").string());
-  }
-  for (const LoopCandidate& c : estimator.candidates()) {
-    loops << to_json(c).dump() << '\n';
+  if (!estimator.has_candidate_sink()) {
+    std::ofstream loops(dir / "loops.jsonl");
+    if (!loops) {
+      throw InputError("cannot write " + (dir / "loops.jsonl").string());
+    }
+    for (const LoopCandidate& c : estimator.candidates()) {
+      loops << to_json(c).dump() << '\n';
+    }
   }
   double optimize_ms = 0.0;
   for (const PoseGraphSummary& s : loop.optimizations()) {
@@ -61,7 +78,7 @@ nlohmann::json write_loop_outputs(const std::filesystem::path& dir,
           {"nodes", loop.graph().node_count()},
           {"edges", loop.graph().edges().size()},
           {"reachable_pairs", loop.reachable_pairs()},
-          {"candidates", estimator.candidates().size()},
+          {"candidates", estimator.candidate_count()},
           {"accepted_loops", loop.accepted_loops()},
           {"optimizations", loop.optimizations().size()},
           {"loop_ms", estimator.loop_ms()},

@@ -22,6 +22,12 @@ std::unique_ptr<pipeline::Estimator> make_loop_estimator(const std::string& meth
                                                       T_world_cam0, seed);
 }
 
+void start_method_outputs(pipeline::Estimator& estimator, const std::filesystem::path& dir) {
+  if (auto* lc = dynamic_cast<loop::LoopClosingEstimator*>(&estimator)) {
+    loop::stream_loop_candidates(dir, *lc);
+  }
+}
+
 nlohmann::json write_method_outputs(const pipeline::Estimator& estimator,
                                     const std::filesystem::path& dir) {
   if (const auto* lc = dynamic_cast<const loop::LoopClosingEstimator*>(&estimator)) {

@@ -25,6 +25,10 @@ namespace ekfslam::methods {
     const std::string& method, const pipeline::MethodConfig& config, const core::Pose& T_world_cam0,
     std::uint64_t seed);
 
+/// Before the run: the run files a method writes as it goes (ekf-fr-lc: loops.jsonl) are
+/// opened in `dir`; nothing for the other methods.
+void start_method_outputs(pipeline::Estimator& estimator, const std::filesystem::path& dir);
+
 /// The run files a method writes besides the common ones (ekf-fr-lc:
 /// trajectory_optimized.txt, loops.jsonl, graph.g2o) into `dir`, after the run; returns
 /// what summary.json gets under "loop", or null for the other methods.

@@ -14,6 +14,8 @@ std::unique_ptr<pipeline::Estimator> make_loop_estimator(const std::string&,
   return nullptr;
 }
 
+void start_method_outputs(pipeline::Estimator&, const std::filesystem::path&) {}
+
 nlohmann::json write_method_outputs(const pipeline::Estimator&, const std::filesystem::path&) {
   return nullptr;
 }
