@@ -121,6 +121,27 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
             std::string::npos);
 }
 
+TEST(Config, ReadsTheIteratedUpdateKeys) {
+  EXPECT_EQ(Config{}.method.ekf.update.max_iterations, 1u);  // the paper's EKF update
+  const Config c =
+      parse_config("ekf:\n  update_iterations: 4\n  update_step_tolerance: 0.01\n", "i.yaml");
+  EXPECT_EQ(c.method.ekf.update.max_iterations, 4u);
+  EXPECT_DOUBLE_EQ(c.method.ekf.update.step_tolerance, 0.01);
+  EXPECT_NE(dump_config(c).find("update_iterations: 4"), std::string::npos) << dump_config(c);
+  for (const char* bad : {"0", "-2"}) {
+    const std::string e = error_of(std::string("ekf:\n  update_iterations: ") + bad + "\n");
+    EXPECT_NE(e.find("'ekf.update_iterations' must be in [1, 100], got " + std::string(bad)),
+              std::string::npos)
+        << e;
+  }
+  for (const char* bad : {"2.5", "three", "[1, 2]"}) {
+    const std::string e = error_of(std::string("ekf:\n  update_iterations: ") + bad + "\n");
+    EXPECT_NE(e.find("'ekf.update_iterations' must be an integer"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of("ekf:\n  update_step_tolerance: -1\n").find("'ekf.update_step_tolerance'"),
+            std::string::npos);
+}
+
 TEST(Config, ReadsTheLoopClosureKeysIntoTheirOwnSections) {
   const Config c = parse_config(
       "loop:\n  min_matches: 25\n  max_candidates: 0\n  view_angle_rad: 1.2\n"

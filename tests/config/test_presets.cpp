@@ -46,6 +46,7 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_FALSE(ekf.keypoint_noise.enabled);
   EXPECT_TRUE(defaults.method.ekf.keypoint_noise.enabled);
   EXPECT_EQ(ekf.consistency.bounds, filter::ConsistencyBounds::paper);
+  EXPECT_EQ(ekf.update.max_iterations, 1u);  // the EKF update (the default too)
   // The paper's parameters themselves are the defaults.
   EXPECT_EQ(ekf.update.pixel_sigma_px, defaults.method.ekf.update.pixel_sigma_px);
   EXPECT_EQ(ekf.ransac.hii_gate_probability, defaults.method.ekf.ransac.hii_gate_probability);

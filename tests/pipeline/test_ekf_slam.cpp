@@ -146,6 +146,33 @@ TEST_F(EkfOnWall, ObservingRangesUpdatesWithTheInliersRangesAndStillTracks) {
   }
 }
 
+TEST_F(EkfOnWall, TheIteratedUpdateTracksAndCountsItsLinearizations) {
+  // ekf.update_iterations 3 (filter/ekf_update.hpp): both partial updates relinearize; the
+  // step's diagnostics count the linearizations, 1–3 per update.
+  MethodConfig iterated;
+  iterated.ekf.update.max_iterations = 3;
+  for (const char* method : {"ekf", "ekf-fr"}) {
+    const Steps s = run(method, iterated);
+    ASSERT_EQ(s.steps.size(), 20u) << method;
+    EXPECT_LT(final_error(s), 0.04) << method;
+    std::size_t relinearized = 0;
+    for (const StepResult& step : s.steps) {
+      ASSERT_TRUE(step.filter.has_value());
+      const FilterDiagnostics& f = *step.filter;
+      const std::size_t updates =
+          (f.update == UpdateOutcome::updated ? 1u : 0u) + (f.hiis > 0 ? 1u : 0u);
+      EXPECT_GE(f.update_iterations, updates) << method;
+      EXPECT_LE(f.update_iterations, 3 * updates) << method;
+      relinearized += f.update_iterations > updates ? 1 : 0;
+    }
+    EXPECT_GT(relinearized, 0u) << method;
+  }
+  // Off by default (one linearization, the EKF update): nothing counted.
+  for (const StepResult& step : run("ekf").steps) {
+    EXPECT_EQ(step.filter->update_iterations, 0u);
+  }
+}
+
 TEST_F(EkfOnWall, AnOverestimatedCovarianceMakesEkfFrResetAndEkfNot) {
   // A pixel σ ten times the real one: every stable feature's NIS falls below the paper's
   // lower bound (a left failure), so ekf-fr resets; ekf ignores it.

@@ -183,6 +183,8 @@ void visit_fields(Visitor& v, Config& c) {
              ChoiceNames<pipeline::MapDescriptor>{{"first", pipeline::MapDescriptor::first},
                                                   {"latest", pipeline::MapDescriptor::latest}});
     v.number("landmark_drift_px", e.landmark_drift_px, 0.0, 100.0);
+    v.integer("update_iterations", e.update.max_iterations, std::size_t{1}, std::size_t{100});
+    v.number("update_step_tolerance", e.update.step_tolerance, 0.0, 1.0);
   });
 
   filter::ConsistencyConfig& t = e.consistency;

@@ -86,6 +86,10 @@ EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlam
       with_reset_(with_reset),
       T_world_cam0_(T_world_cam0) {
   filter::validate(config_.map);
+  require_config(config_.update.max_iterations >= 1, "ekf.update_iterations", ">= 1",
+                 static_cast<double>(config_.update.max_iterations));
+  require_config(config_.update.step_tolerance >= 0.0, "ekf.update_step_tolerance", ">= 0",
+                 config_.update.step_tolerance);
   require_config(
       config_.odometry_check_probability > 0.0 && config_.odometry_check_probability < 1.0,
       "ekf.odometry_check_probability", "in (0, 1)", config_.odometry_check_probability);
@@ -377,10 +381,12 @@ std::vector<std::size_t> EkfSlamEstimator::update_with_liis(
   const core::ScopedStageTimer timer(diag.update_ms);
   std::vector<filter::Observation> observations;
   filter::to_observations(icm.matches, liis, observations);
-  if (!filter::update(state_, observations, camera, config_.update).ok()) {
+  const filter::UpdateResult result = filter::update(state_, observations, camera, config_.update);
+  if (!result.ok()) {
     diag.update = UpdateOutcome::update_failed;
     return {};
   }
+  count_update_iterations(result, diag);
   diag.update = UpdateOutcome::updated;
   diag.liis = liis.size();
   return liis;
@@ -394,9 +400,21 @@ void EkfSlamEstimator::rescue_high_innovation_inliers(
       state_, icm.matches, inliers, camera, config_.ransac, config_.update);
   std::vector<filter::Observation> observations;
   filter::to_observations(icm.matches, hii, observations);
-  if (!hii.empty() && filter::update(state_, observations, camera, config_.update).ok()) {
+  if (hii.empty()) {
+    return;
+  }
+  const filter::UpdateResult result = filter::update(state_, observations, camera, config_.update);
+  if (result.ok()) {
     inliers.insert(inliers.end(), hii.begin(), hii.end());
     diag.hiis = hii.size();
+    count_update_iterations(result, diag);
+  }
+}
+
+void EkfSlamEstimator::count_update_iterations(const filter::UpdateResult& result,
+                                               FilterDiagnostics& diag) const {
+  if (config_.update.max_iterations > 1) {  // beyond the paper: the iterated update
+    diag.update_iterations += result.iterations;
   }
 }
 

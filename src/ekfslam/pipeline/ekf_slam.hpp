@@ -35,6 +35,9 @@ enum class FilterFrame {
 };
 
 struct EkfSlamConfig {
+  /// R's σ (ekf.pixel_sigma_px) and, beyond the paper, the iterated update
+  /// (ekf.update_iterations, ekf.update_step_tolerance; 1 iteration = SPEC §4.D–E's EKF
+  /// update), used by both partial updates.
   filter::UpdateConfig update;
   filter::IndividualCompatibilityConfig icm;
   filter::FilterRansacConfig ransac;
@@ -188,6 +191,9 @@ class EkfSlamEstimator : public Estimator {
   void rescue_high_innovation_inliers(const camera::PinholeCamera& camera,
                                       const filter::IndividualCompatibilityResult& icm,
                                       std::vector<std::size_t>& inliers, FilterDiagnostics& diag);
+  // Beyond the paper (ekf.update_iterations > 1): a partial update's linearizations into
+  // diag.update_iterations.
+  void count_update_iterations(const filter::UpdateResult& result, FilterDiagnostics& diag) const;
   // Beyond the paper: VRO's residuals into the keypoint-noise estimate, which sets R for
   // this step.
   void measure_keypoint_noise(const frontend::VroResult& vro, const camera::PinholeCamera& camera);

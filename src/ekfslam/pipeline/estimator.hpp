@@ -58,6 +58,9 @@ struct FilterDiagnostics {
   std::size_t liis = 0;               ///< low-innovation inliers (§4.C)
   std::size_t hiis = 0;               ///< high-innovation inliers (§4.E)
   std::size_t hypotheses = 0;         ///< in-filter RANSAC hypotheses
+  /// With ekf.update_iterations > 1: the linearizations partial updates 1 and 2 used
+  /// together (filter::UpdateResult::iterations); 0 otherwise.
+  std::size_t update_iterations = 0;
   UpdateOutcome update = UpdateOutcome::none;
   /// d² of the pose against the VRO chain of the process (odometry_check.hpp), after the
   /// step's updates; 0 when not checked.

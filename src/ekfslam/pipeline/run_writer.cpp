@@ -56,6 +56,9 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
     j["liis"] = f.liis;
     j["hiis"] = f.hiis;
     j["ransac_hypotheses"] = f.hypotheses;
+    if (f.update_iterations > 0) {  // only with ekf.update_iterations > 1
+      j["update_iterations"] = f.update_iterations;
+    }
     j["update"] = to_string(f.update);
     j["odometry_d2"] = f.odometry_d2;
     j["pixel_sigma_px"] = f.pixel_sigma_px;
