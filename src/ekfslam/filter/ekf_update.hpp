@@ -25,7 +25,7 @@ struct UpdateConfig {
   std::size_t max_iterations = 1;
   /// [extension] The iteration stops early once a step moves no entry of x by more than this
   /// many of its prior standard deviations, max_j |Δx_j| / √P_jj (ekf.update_step_tolerance;
-  /// 0 = always max_iterations). Unused when max_iterations is 1.
+  /// with 0 only an exact fixed point stops early). Unused when max_iterations is 1.
   double step_tolerance = 1e-3;
 };
 
