@@ -78,6 +78,18 @@ inline EkfState random_state(core::RandomSource& rng, std::size_t m) {
   return state;
 }
 
+/// A robocentric state: random_state() with an origin block (a random pose) after the
+/// features and a random dense P over all of it.
+inline EkfState random_robocentric_state(core::RandomSource& rng, std::size_t m) {
+  EkfState state = random_state(rng, m);
+  const Eigen::Index n = state.dimension();
+  state.x.conservativeResize(n + kOriginSize);
+  state.x.tail<kOriginSize>() = to_vector(random_pose(rng));
+  state.has_origin = true;
+  state.P = random_covariance(rng, n + kOriginSize);
+  return state;
+}
+
 /// The full-state Jacobian that is the identity except for a 4×4 block on q.
 inline MatX identity_except_quat(Eigen::Index n, const Mat4& J_q) {
   MatX J = MatX::Identity(n, n);

@@ -62,17 +62,6 @@ std::vector<Observation> noisy_observations(const EkfState& state,
   return observations;
 }
 
-/// random_state() with an origin block after the features (a robocentric state's layout).
-EkfState random_robocentric_state(core::RandomSource& rng, std::size_t m) {
-  EkfState state = test::random_state(rng, m);
-  const Eigen::Index n = state.dimension();
-  state.x.conservativeResize(n + kOriginSize);
-  state.x.tail<kOriginSize>() = to_vector(test::random_pose(rng));
-  state.has_origin = true;
-  state.P = test::random_covariance(rng, n + kOriginSize);
-  return state;
-}
-
 VecX normal_vector(core::RandomSource& rng, Eigen::Index n) {
   VecX v(n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -102,7 +91,7 @@ TEST(IteratedUpdate, OneIterationIsTheEkfUpdateBitForBit) {
   for (int s = 0; s < kSamples; ++s) {
     for (const bool robocentric : {false, true}) {
       const EkfState prior =
-          robocentric ? random_robocentric_state(rng, 8) : test::random_state(rng, 8);
+          robocentric ? test::random_robocentric_state(rng, 8) : test::random_state(rng, 8);
       const std::vector<Observation> observations =
           noisy_observations(prior, {6, 1, 3, 0, 7}, camera, rng, 3.0);
       EkfState expected = prior;

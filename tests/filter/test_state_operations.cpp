@@ -224,23 +224,12 @@ TEST(NormalizeQuaternion, AppliesTheNormalizationJacobianToP) {
   }
 }
 
-// A robocentric state: random_state() with an origin block (a random pose) after the
-// features and a random dense P over all of it.
-EkfState random_robocentric_state(core::RandomSource& rng, std::size_t m) {
-  EkfState state = test::random_state(rng, m);
-  const Eigen::Index n = state.dimension();
-  state.x.conservativeResize(n + kOriginSize);
-  state.x.tail<kOriginSize>() = to_vector(test::random_pose(rng));
-  state.has_origin = true;
-  state.P = test::random_covariance(rng, n + kOriginSize);
-  return state;
-}
-
 TEST(Reanchor, ExpressesTheMapInTheCameraFrameWithTheDenseJacobian) {
   core::RandomSource rng(208);
   for (int s = 0; s < kSamples; ++s) {
     for (const bool with_origin : {false, true}) {
-      EkfState state = with_origin ? random_robocentric_state(rng, 5) : test::random_state(rng, 5);
+      EkfState state =
+          with_origin ? test::random_robocentric_state(rng, 5) : test::random_state(rng, 5);
       const EkfState before = state;
       const core::Pose T = reanchor(state);
 
@@ -276,7 +265,7 @@ TEST(Reanchor, ExpressesTheMapInTheCameraFrameWithTheDenseJacobian) {
 TEST(Robocentric, CameraInReferenceComposesTheOriginWithTheDenseJacobian) {
   core::RandomSource rng(211);
   for (int s = 0; s < kSamples; ++s) {
-    const EkfState state = random_robocentric_state(rng, 3);
+    const EkfState state = test::random_robocentric_state(rng, 3);
     // Dense: g(x) = o ⊕ (r, q), its covariance J P Jᵀ with J = ∂g/∂x by central differences.
     const Eigen::Index o = state.origin_offset();
     const auto g = [o](const VecX& x) -> VecX {
@@ -297,7 +286,7 @@ TEST(Robocentric, CameraInReferenceComposesTheOriginWithTheDenseJacobian) {
 
 TEST(Robocentric, PredictAddRemoveAndNormalizeKeepTheOriginBlockLast) {
   core::RandomSource rng(210);
-  EkfState state = random_robocentric_state(rng, 3);
+  EkfState state = test::random_robocentric_state(rng, 3);
   const Vec7 origin = state.x.tail<7>();
 
   // predict: the origin's cross-covariance with the pose is F P_so, its own block untouched.
@@ -354,7 +343,7 @@ TEST(Reanchor, KeepsEveryObservationPredictionAndItsCovariance) {
   const camera::PinholeCamera camera = test::sr4000_camera();
   const UpdateConfig config;
   for (int s = 0; s < kSamples; ++s) {
-    EkfState state = random_robocentric_state(rng, 4);
+    EkfState state = test::random_robocentric_state(rng, 4);
     const EkfState before = state;
     static_cast<void>(reanchor(state));
     for (std::size_t i = 0; i < state.feature_count(); ++i) {
