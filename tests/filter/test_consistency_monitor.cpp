@@ -160,6 +160,46 @@ TEST(ConsistencyMonitor, PassRatioMustExceedTheThreshold) {
   EXPECT_TRUE(run(8).consistent);
 }
 
+TEST(ConsistencyMonitor, WithASignificanceFewFailuresAmongFewFeaturesDoNotFail) {
+  // n stable features, f of them failing (ε̄ = 9 > 5.99), the rest at ε̄ = 2.
+  const auto features = [](int n, int failing) {
+    std::vector<FeatureInfo> out;
+    for (int i = 0; i < n; ++i) {
+      out.push_back(feature_with_mean(i < failing ? 9.0 : 2.0));
+    }
+    return out;
+  };
+  const ConsistencyMonitor paper;
+  ConsistencyConfig c;
+  c.failure_significance = 0.05;
+  const ConsistencyMonitor binomial(c);
+  // One of three: the paper's rule fails the filter (2/3 ≤ 0.7); P(X ≥ 1 | 3, 0.1) = 0.271.
+  const ConsistencyResult one_of_three = binomial.test(features(3, 1));
+  EXPECT_FALSE(paper.test(features(3, 1)).consistent);
+  EXPECT_NEAR(one_of_three.failure_p_value, 0.271, 1e-12);
+  EXPECT_TRUE(one_of_three.consistent);
+  // Two of three: P = 0.028, significant.
+  EXPECT_NEAR(binomial.test(features(3, 2)).failure_p_value, 0.028, 1e-12);
+  EXPECT_FALSE(binomial.test(features(3, 2)).consistent);
+  // One of one never fails the filter at 0.05 (P = 0.1).
+  EXPECT_TRUE(binomial.test(features(1, 1)).consistent);
+  EXPECT_FALSE(paper.test(features(1, 1)).consistent);
+  // Ten: 3 failing are still within chance (P = 0.070), 4 are not (P = 0.013).
+  EXPECT_FALSE(paper.test(features(10, 3)).consistent);
+  EXPECT_TRUE(binomial.test(features(10, 3)).consistent);
+  EXPECT_FALSE(binomial.test(features(10, 4)).consistent);
+  // Many: the paper's rule decides (6 of 20 failing: P = 0.011; 15 of 50: P < 10⁻⁴).
+  EXPECT_FALSE(binomial.test(features(20, 6)).consistent);
+  EXPECT_FALSE(binomial.test(features(50, 15)).consistent);
+  EXPECT_TRUE(binomial.test(features(50, 10)).consistent);  // the ratio passes: 0.8
+  // The failure probability follows the configured levels: 0.2 + 0.1 per feature.
+  c.lower_probability = 0.2;
+  c.upper_probability = 0.9;
+  EXPECT_NEAR(ConsistencyMonitor(c).test(features(2, 1)).failure_p_value, 1.0 - 0.7 * 0.7, 1e-12);
+  // Not tested: p = 1.
+  EXPECT_EQ(binomial.test(std::vector<FeatureInfo>{}).failure_p_value, 1.0);
+}
+
 TEST(ConsistencyMonitor, NoStableFeaturesMeansNoTest) {
   const ConsistencyMonitor monitor;
   for (const std::vector<FeatureInfo>& features :
@@ -237,6 +277,12 @@ TEST(ConsistencyMonitor, InvalidConfigurationNamesTheField) {
   c = {};
   c.pass_ratio = std::nan("");
   expect_error(c, "pass_ratio");
+  c = {};
+  c.failure_significance = -0.1;
+  expect_error(c, "failure_significance");
+  c = {};
+  c.failure_significance = 1.0;
+  expect_error(c, "failure_significance");
   c = {};
   c.bounds = static_cast<ConsistencyBounds>(7);
   expect_error(c, "bounds");

@@ -197,6 +197,7 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("pass_ratio", t.pass_ratio, 0.0, 1.0);
     v.number("lower_probability", t.lower_probability, 1e-6, 0.5);
     v.number("upper_probability", t.upper_probability, 0.5, 0.999999);
+    v.number("failure_significance", t.failure_significance, 0.0, 0.5);
   });
 
   filter::MapManagementConfig& mm = e.map;

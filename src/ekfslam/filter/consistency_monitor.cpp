@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ekfslam/core/binomial.hpp"
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/error.hpp"
 
@@ -52,6 +53,8 @@ void validate(const ConsistencyConfig& c) {
           c.lower_probability);
   require(is_probability(c.upper_probability), "upper_probability", "in (0, 1)",
           c.upper_probability);
+  require(c.failure_significance >= 0.0 && c.failure_significance < 1.0, "failure_significance",
+          "in [0, 1)", c.failure_significance);
   require(c.upper_probability > c.lower_probability, "upper_probability", "> lower_probability",
           c.upper_probability);
 }
@@ -116,15 +119,21 @@ void ConsistencyMonitor::add(const FeatureInfo& feature, ConsistencyResult& resu
   result.features.push_back(tested);
 }
 
-void ConsistencyMonitor::finish(ConsistencyResult& result, double pass_ratio) {
+void ConsistencyMonitor::finish(ConsistencyResult& result) const {
   result.tested = result.stable > 0;
   if (!result.tested) {
     result.pass_ratio = 1.0;
+    result.failure_p_value = 1.0;
     result.consistent = true;
     return;
   }
   result.pass_ratio = static_cast<double>(result.passed) / static_cast<double>(result.stable);
-  result.consistent = result.pass_ratio > pass_ratio;
+  const double p_fail = config_.lower_probability + (1.0 - config_.upper_probability);
+  result.failure_p_value =
+      core::binomial_upper_tail(result.stable - result.passed, result.stable, p_fail);
+  result.consistent =
+      result.pass_ratio > config_.pass_ratio ||
+      (config_.failure_significance > 0.0 && result.failure_p_value > config_.failure_significance);
 }
 
 ConsistencyResult ConsistencyMonitor::test(std::span<const FeatureInfo> inliers) const {
@@ -133,7 +142,7 @@ ConsistencyResult ConsistencyMonitor::test(std::span<const FeatureInfo> inliers)
   for (const FeatureInfo& feature : inliers) {
     add(feature, result);
   }
-  finish(result, config_.pass_ratio);
+  finish(result);
   return result;
 }
 
@@ -148,7 +157,7 @@ ConsistencyResult ConsistencyMonitor::test(const EkfState& state,
     }
     add(state.features[i], result);
   }
-  finish(result, config_.pass_ratio);
+  finish(result);
   return result;
 }
 

@@ -5,7 +5,11 @@
 // current filter process. Its time-averaged NIS ε̄ = (1/p) Σ ε over those p steps (each ε from
 // the prior prediction, FeatureInfo::mean_nis()) passes if r1 < ε̄ < r2. The filter is
 // consistent when more than pass_ratio of the stable features pass; with no stable feature
-// there is no test (and the filter counts as consistent).
+// there is no test (and the filter counts as consistent). Beyond the paper
+// (failure_significance > 0): also consistent when the failures are no more than a
+// consistent filter would show, P(X ≥ failures) > failure_significance for X ~ Binomial(
+// stable, lower_probability + 1 − upper_probability) — so that one odd feature among a few
+// stable ones does not decide (docs/consistency.md, "How many failures are a failure").
 //
 // Bounds:
 //   paper  [χ²₂(lower_probability), χ²₂(upper_probability)] = [0.1026, 5.9915] for every p
@@ -37,10 +41,15 @@ struct ConsistencyConfig {
   ConsistencyBounds bounds = ConsistencyBounds::paper;
   double lower_probability = 0.05;  ///< r1 = the χ² quantile at this lower-tail probability
   double upper_probability = 0.95;  ///< r2 = the χ² quantile at this lower-tail probability
+  /// 0: the paper's rule alone. > 0: failures with a binomial tail above this do not fail the
+  /// filter (each stable feature of a consistent filter fails with probability
+  /// lower_probability + 1 − upper_probability).
+  double failure_significance = 0.0;
 };
 
 /// Throws ConfigError naming the field when a value is out of range:
-/// min_tracked_steps ≥ 1, 0 ≤ pass_ratio < 1, 0 < lower_probability < upper_probability < 1.
+/// min_tracked_steps ≥ 1, 0 ≤ pass_ratio < 1, 0 < lower_probability < upper_probability < 1,
+/// 0 ≤ failure_significance < 1.
 void validate(const ConsistencyConfig& config);
 
 /// The acceptance interval (r1, r2) of ε̄.
@@ -76,10 +85,16 @@ struct ConsistencyResult {
   bool tested = false;  ///< there was at least one stable feature
   std::size_t stable = 0;
   std::size_t passed = 0;
-  std::size_t left_failures = 0;           ///< ε̄ ≤ r1
-  std::size_t right_failures = 0;          ///< ε̄ ≥ r2
-  double pass_ratio = 1.0;                 ///< passed / stable; 1 when not tested
-  bool consistent = true;                  ///< pass_ratio > config.pass_ratio, or not tested
+  std::size_t left_failures = 0;   ///< ε̄ ≤ r1
+  std::size_t right_failures = 0;  ///< ε̄ ≥ r2
+  double pass_ratio = 1.0;         ///< passed / stable; 1 when not tested
+  /// P(X ≥ stable − passed) for X ~ Binomial(stable, lower_probability + 1 −
+  /// upper_probability): how likely so many failures are for a consistent filter (1 when not
+  /// tested).
+  double failure_p_value = 1.0;
+  /// pass_ratio > config.pass_ratio, or failure_p_value > config.failure_significance
+  /// (when that is > 0), or not tested.
+  bool consistent = true;
   std::vector<StableFeatureNis> features;  ///< every stable feature, in input order
 };
 
@@ -108,7 +123,7 @@ class ConsistencyMonitor {
 
  private:
   void add(const FeatureInfo& feature, ConsistencyResult& result) const;
-  static void finish(ConsistencyResult& result, double pass_ratio);
+  void finish(ConsistencyResult& result) const;
 
   ConsistencyConfig config_;
   std::vector<NisBounds> cache_;  ///< cache_[p − l]

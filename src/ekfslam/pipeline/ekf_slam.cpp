@@ -508,6 +508,7 @@ bool EkfSlamEstimator::test_consistency(const std::vector<std::size_t>& inlier_f
   diag.tested = result.tested;
   diag.stable_features = result.stable;
   diag.pass_ratio = result.pass_ratio;
+  diag.failure_p_value = result.failure_p_value;
   diag.stable_nis.clear();
   for (const filter::StableFeatureNis& f : result.features) {
     diag.stable_nis.push_back(f.mean_nis);
@@ -532,6 +533,7 @@ std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
   diag.tested = before.tested;
   diag.stable_features = before.stable_features;
   diag.pass_ratio = before.pass_ratio;
+  diag.failure_p_value = before.failure_p_value;
   diag.stable_nis = before.stable_nis;
   diag.pixel_sigma_px = before.pixel_sigma_px;
   diag.features_removed = before.features_removed + state_.feature_count();  // the old map

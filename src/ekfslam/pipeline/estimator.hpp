@@ -80,6 +80,9 @@ struct FilterDiagnostics {
   bool tested = false;  ///< there were stable features
   std::size_t stable_features = 0;
   double pass_ratio = 1.0;
+  /// How likely so many failing stable features are for a consistent filter
+  /// (filter::ConsistencyResult::failure_p_value; 1 when not tested).
+  double failure_p_value = 1.0;
   bool reset = false;
   /// "consistency", "vro_failure", "odometry", "covariance", "non_finite"
   std::string reset_reason;

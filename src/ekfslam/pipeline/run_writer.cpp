@@ -73,6 +73,7 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
     j["consistency_tested"] = f.tested;
     j["stable_features"] = f.stable_features;
     j["pass_ratio"] = f.pass_ratio;
+    j["failure_p_value"] = f.failure_p_value;
     j["reset"] = f.reset;
     if (f.reset) {
       j["reset_reason"] = f.reset_reason;
