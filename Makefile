@@ -56,6 +56,7 @@ bench: build
 	@$(BUILD_DIR)/bench/bench_estimators
 	@$(BUILD_DIR)/bench/bench_viz
 	@$(BUILD_DIR)/bench/bench_sim
+	@$(BUILD_DIR)/bench/bench_loop
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -27,3 +27,7 @@ ekfslam_set_warnings(bench_estimators)
 add_executable(long_run long_run.cpp)
 target_link_libraries(long_run PRIVATE ekfslam::config ekfslam::methods ekfslam::sim CLI11::CLI11)
 ekfslam_set_warnings(long_run)
+
+add_executable(bench_loop bench_loop.cpp)
+target_link_libraries(bench_loop PRIVATE ekfslam::loop benchmark::benchmark)
+ekfslam_set_warnings(bench_loop)

@@ -9,6 +9,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -54,7 +55,7 @@ TEST(LoopClosingEstimator, KeyframesAcrossResetsAndWithoutLoopsItIsEkfFr) {
   ASSERT_GT(resets, 0u);
   EXPECT_EQ(lc.ended_processes(), resets);
   const LoopClosure& loop = lc.loop_closure();
-  const std::vector<Keyframe>& keyframes = loop.keyframes();
+  const std::deque<Keyframe>& keyframes = loop.keyframes();
   ASSERT_GT(keyframes.size(), 2u);
   EXPECT_LT(keyframes.size(), frames.size());
   EXPECT_EQ(loop.graph().node_count(), keyframes.size());

@@ -136,9 +136,9 @@ pipeline::StepResult LoopClosingEstimator::after_filter_step(
   // verification): the solves are what a second thread could take.
   step.ms_per_stage.emplace_back("loop_detection", ms - optimize_ms);
   step.ms_per_stage.emplace_back("loop_optimization", optimize_ms);
-  StepRecord record{std::nullopt, step.timestamp, step.T_world_cam, step.T_world_cam};
+  StepRecord record{step.timestamp, StepRecord::no_keyframe, step.T_world_cam};
   if (!loop_.keyframes().empty()) {
-    record.keyframe = loop_.keyframes().size() - 1;
+    record.keyframe = static_cast<std::uint32_t>(loop_.keyframes().size() - 1);
     record.T_keyframe_cam =
         core::compose(core::inverse(loop_.keyframes().back().T_world_cam), step.T_world_cam);
   }
@@ -174,8 +174,9 @@ io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
   trajectory.reserve(steps_.size());
   for (const StepRecord& s : steps_) {
     const core::Pose T_world_cam =
-        s.keyframe ? core::compose(loop_.keyframe_pose(*s.keyframe, graph), s.T_keyframe_cam)
-                   : s.T_keyframe_cam;
+        s.keyframe == StepRecord::no_keyframe
+            ? s.T_keyframe_cam
+            : core::compose(loop_.keyframe_pose(s.keyframe, graph), s.T_keyframe_cam);
     trajectory.push_back({s.timestamp, T_world_cam});
   }
   return trajectory;
@@ -185,7 +186,11 @@ io::Trajectory LoopClosingEstimator::filter_trajectory() const {
   io::Trajectory trajectory;
   trajectory.reserve(steps_.size());
   for (const StepRecord& s : steps_) {
-    trajectory.push_back({s.timestamp, s.T_world_cam});
+    const core::Pose T_world_cam =
+        s.keyframe == StepRecord::no_keyframe
+            ? s.T_keyframe_cam
+            : core::compose(loop_.keyframes()[s.keyframe].T_world_cam, s.T_keyframe_cam);
+    trajectory.push_back({s.timestamp, T_world_cam});
   }
   return trajectory;
 }

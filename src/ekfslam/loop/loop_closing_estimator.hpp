@@ -9,6 +9,7 @@
 // accepted). optimized_trajectory() re-expresses every step in its latest keyframe.
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <optional>
 #include <string>
@@ -88,13 +89,15 @@ class LoopClosingEstimator : public pipeline::Estimator {
   /// Set when processes ended since the last keyframe: the last keyframe → the running
   /// process's anchor, with its covariance.
   std::optional<RelativePose> last_keyframe_to_anchor_;
+  /// What the trajectories need of a step, compactly (72 bytes; docs/loop_closure.md,
+  /// "Memory"): the filter's online pose is its keyframe's online pose ∘ T_keyframe_cam.
   struct StepRecord {
-    std::optional<std::size_t> keyframe;  ///< its latest keyframe (none before the first)
+    static constexpr std::uint32_t no_keyframe = 0xffffffffu;  ///< before the first
     double timestamp = 0.0;
+    std::uint32_t keyframe = no_keyframe;  ///< its latest keyframe
     core::Pose T_keyframe_cam;  ///< online, relative to that keyframe (or the world before it)
-    core::Pose T_world_cam;     ///< online
   };
-  std::vector<StepRecord> steps_;
+  std::deque<StepRecord> steps_;
   std::vector<LoopCandidate> candidates_;
   CandidateSink sink_;
   std::size_t candidate_count_ = 0;

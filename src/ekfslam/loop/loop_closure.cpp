@@ -103,7 +103,7 @@ LoopClosure::LoopClosure(const LoopClosureConfig& config, std::uint64_t seed)
 
 core::Pose LoopClosure::keyframe_pose(std::size_t keyframe, const PoseGraph& graph) const {
   const Placement& p = placements_.at(keyframe);
-  return p.merged ? core::compose(graph.pose(p.node), p.offset.T_a_b) : graph.pose(p.node);
+  return p.merged ? core::compose(graph.pose(p.node), p.offset) : graph.pose(p.node);
 }
 
 core::Pose LoopClosure::correction() const {
@@ -120,7 +120,8 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
   keyframe.id = id;
   keyframe_bytes_ += keyframe.memory_bytes();
   if (id == 0) {
-    placements_.push_back(Placement{graph_.add_node(keyframe.T_world_cam)});  // node 0: fixed
+    placements_.push_back(
+        Placement{graph_.add_node(keyframe.T_world_cam), core::Pose{}, false});  // node 0: fixed
     keyframes_.push_back(std::move(keyframe));
     return {};
   }
@@ -131,12 +132,14 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
   link.T_a_b = core::compose(core::inverse(keyframes_.back().T_world_cam), keyframe.T_world_cam);
   link.covariance = usable_covariance(0.5 * (C_previous + C_previous.transpose()));
   const Placement previous = placements_.back();
-  const RelativePose in = previous.merged ? compose(previous.offset, link) : link;
+  const RelativePose in =
+      previous.merged ? compose({previous.offset, newest_offset_covariance_}, link) : link;
   const std::size_t node = graph_.add_node(core::compose(graph_.pose(previous.node), in.T_a_b));
   graph_.add_edge({previous.node, node, in.T_a_b, information_from_covariance(in.covariance),
                    previous.merged ? EdgeKind::loop : EdgeKind::odometry});
-  placements_.push_back(Placement{node});
-  links_.push_back(link);
+  placements_.push_back(Placement{node, core::Pose{}, false});
+  newest_offset_covariance_.setZero();
+  links_.push_back({link.T_a_b, link.covariance.cast<float>()});
   keyframes_.push_back(std::move(keyframe));
 
   std::vector<LoopCandidate> candidates;
@@ -200,7 +203,8 @@ void LoopClosure::merge_newest(const LoopCandidate& c, const RelativePose& in, c
   graph_.pop_edge();  // in
   graph_.pop_node();
   const RelativePose loop{c.T_earlier_later, C_loop};
-  placements_[newest] = {to, loop, true};
+  placements_[newest] = {to, loop.T_a_b, true};
+  newest_offset_covariance_ = loop.covariance;
   ++merged_;
   if (from == to) {
     return;  // the previous keyframe is at this place too: nothing links two nodes
@@ -233,7 +237,7 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
   core::Pose T_i_j;  // identity at i = j
   Mat6 C_i_j = Mat6::Zero();
   for (std::size_t i = j; i-- > 0;) {
-    C_i_j = compound_covariance(links_[i].T_a_b, links_[i].covariance, T_i_j, C_i_j);
+    C_i_j = compound_covariance(links_[i].T_a_b, links_[i].covariance.cast<double>(), T_i_j, C_i_j);
     T_i_j = core::compose(links_[i].T_a_b, T_i_j);
     if (i + config_.min_keyframe_separation > j || !keyframes_[i].has_appearance()) {
       continue;  // too near along the chain, or a released revisit

@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <string>
@@ -78,7 +79,8 @@ class LoopClosure {
   core::Pose correction() const;
 
   const LoopClosureConfig& config() const { return config_; }
-  const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+  /// Every keyframe, by id (a deque: it grows without copying what it holds).
+  const std::deque<Keyframe>& keyframes() const { return keyframes_; }
   /// The graph node keyframe `keyframe` is a pose on: its own, or an earlier keyframe's when
   /// it was merged into it (LoopClosureConfig::merge_revisits).
   std::size_t node_of(std::size_t keyframe) const { return placements_.at(keyframe).node; }
@@ -114,11 +116,18 @@ class LoopClosure {
     Mat6 C_chain;
   };
   /// Where a keyframe is in the graph: on its own node (offset the identity, exact), or merged
-  /// into an earlier keyframe's node at the loop's relative pose with its covariance.
+  /// into an earlier keyframe's node at the loop's relative pose (its covariance is only
+  /// needed for the next keyframe's edge: newest_offset_covariance_).
   struct Placement {
     std::size_t node = 0;
-    RelativePose offset{core::Pose{}, Mat6::Zero()};
+    core::Pose offset;
     bool merged = false;
+  };
+  /// The online relative pose of consecutive keyframes and its covariance, in single
+  /// precision: the chain the reachability gate compounds (docs/loop_closure.md, "Memory").
+  struct Link {
+    core::Pose T_a_b;
+    Eigen::Matrix<float, 6, 6> covariance = Eigen::Matrix<float, 6, 6>::Identity();
   };
   /// The earlier keyframes that pass the reachability gate, most reachable first.
   std::vector<Reachable> reachable_keyframes();
@@ -141,9 +150,11 @@ class LoopClosure {
   LoopClosureConfig config_;
   core::RandomSource rng_;
   PoseGraph graph_;
-  std::vector<Keyframe> keyframes_;
-  std::vector<Placement> placements_;  ///< placements_[i]: keyframe i's
-  std::vector<RelativePose> links_;    ///< links_[i]: keyframe i → i + 1 (online), covariance
+  std::deque<Keyframe> keyframes_;
+  std::deque<Placement> placements_;  ///< placements_[i]: keyframe i's
+  std::deque<Link> links_;            ///< links_[i]: keyframe i → i + 1 (online)
+  /// The covariance of the newest keyframe's offset from its node (zero on its own node).
+  Mat6 newest_offset_covariance_ = Mat6::Zero();
   /// The edges made by merges, by their (from, to) nodes: where the next such edge is fused.
   std::map<std::pair<std::size_t, std::size_t>, std::size_t> merged_edges_;
   std::size_t merged_ = 0;
