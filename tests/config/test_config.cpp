@@ -83,7 +83,7 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
       "features:\n  min_keypoints: 120\n  adaptive_contrast_divisor: 3\nvro:\n  retry_ratio: 0.9\n"
       "  guided_retry: false\n  guided_radius_fraction: 0.05\n  guided_ratio: 0.7\n"
       "ekf:\n  min_liis_for_update: 6\n  odometry_check: false\n"
-      "  odometry_check_probability: 0.99\n",
+      "  odometry_check_probability: 0.99\n  reset_after_vro_failure: false\n",
       "r.yaml");
   EXPECT_EQ(robust.method.vro.features.min_keypoints, 120);
   EXPECT_DOUBLE_EQ(robust.method.vro.features.adaptive_contrast_divisor, 3.0);
@@ -94,6 +94,7 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
   EXPECT_DOUBLE_EQ(robust.method.vro.guided_ratio, 0.7);
   EXPECT_EQ(robust.method.ekf.min_liis_for_update, 6u);
   EXPECT_FALSE(robust.method.ekf.odometry_check);
+  EXPECT_FALSE(robust.method.ekf.reset_after_vro_failure);
   EXPECT_DOUBLE_EQ(robust.method.ekf.odometry_check_probability, 0.99);
   EXPECT_NE(error_of("vro:\n  retry_ratio: 1.5\n").find("vro.retry_ratio"), std::string::npos);
   EXPECT_NE(error_of("vro:\n  guided_radius_fraction: 0\n").find("vro.guided_radius_fraction"),

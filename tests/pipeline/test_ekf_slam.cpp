@@ -298,6 +298,19 @@ TEST_F(EkfOnWall, ABlankFrameIsAVroFailureAndEkfFrStartsAnewAfterIt) {
   EXPECT_EQ(s.steps[9].filter->reset_reason, "vro_failure");
   // The step after the blank frame spans it, so the track goes on.
   EXPECT_LT(final_error(s), 0.05);
+
+  // ekf.reset_after_vro_failure: false keeps the map through the failure: no reset at all
+  // (the wall's NIS test passes throughout), the same track.
+  MethodConfig keep;
+  keep.ekf.reset_after_vro_failure = false;
+  const Steps kept = run("ekf-fr", keep, 0, "wall_blank");
+  ASSERT_EQ(kept.steps.size(), 20u);
+  EXPECT_TRUE(kept.steps[8].vro_failed);
+  for (const StepResult& step : kept.steps) {
+    ASSERT_TRUE(step.filter.has_value());
+    EXPECT_FALSE(step.filter->reset) << "step at " << step.timestamp;
+  }
+  EXPECT_LT(final_error(kept), 0.05);
 }
 
 TEST_F(EkfOnWall, ARepeatedFrameHoldsThePoseAndResetsNothing) {

@@ -172,6 +172,7 @@ void visit_fields(Visitor& v, Config& c) {
     v.integer("min_liis_for_update", e.min_liis_for_update, std::size_t{0}, kMaxCount);
     v.flag("odometry_check", e.odometry_check);
     v.number("odometry_check_probability", e.odometry_check_probability, 1e-6, 0.999999);
+    v.flag("reset_after_vro_failure", e.reset_after_vro_failure);
     v.number("range_gate_probability", e.range_gate_probability, 0.5, 0.999999);
     v.choice(
         "frame", e.frame,

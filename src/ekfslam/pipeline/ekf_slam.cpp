@@ -144,7 +144,8 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
     const ProcessStart previous{T_world_previous, world_pose_covariance_};
     const OdometryChain odometry_previous = odometry_;  // the chain at k−1
     if (vro.failed()) {
-      reset_pending_ = with_reset_;  // SPEC §8: ekf-fr starts anew at the next good frame
+      // SPEC §8: ekf-fr starts anew at the next good frame (unless the map is kept).
+      reset_pending_ = with_reset_ && config_.reset_after_vro_failure;
     }
     if (reset_pending_ && vro.ok()) {
       inliers = reset_and_rerun(camera, vro, previous, icm, diag);

@@ -71,6 +71,10 @@ struct EkfSlamConfig {
   /// (docs/method.md); false keeps the paper's NIS test alone.
   bool odometry_check = false;
   double odometry_check_probability = 0.999;
+  /// [SPEC §8] ekf-fr starts a new process at the first good frame after a VRO failure.
+  /// false (beyond the paper): the map is kept through the failure, and the NIS test alone
+  /// decides (docs/method.md, "Keeping the map through an odometry failure").
+  bool reset_after_vro_failure = true;
   /// [extension] world keeps SPEC §3's world-frame state (config/paper.yaml); robocentric,
   /// the default (measured better, docs/method.md), re-expresses the state in the frame of
   /// the previous camera before every step (filter::reanchor), so that the observation model
