@@ -120,8 +120,12 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
   keyframe.id = id;
   keyframe_bytes_ += keyframe.memory_bytes();
   if (id == 0) {
-    placements_.push_back(
-        Placement{graph_.add_node(keyframe.T_world_cam), core::Pose{}, false});  // node 0: fixed
+    // node 0: fixed
+    placements_.push_back(Placement{graph_.add_node(keyframe.T_world_cam), core::Pose{}, false});
+    chain_ = ChainCovariance(keyframe.T_world_cam);
+    if (keyframe.has_appearance()) {
+      candidate_marks_.emplace_back(id, chain_.last());
+    }
     keyframes_.push_back(std::move(keyframe));
     return {};
   }
@@ -139,7 +143,10 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
                    previous.merged ? EdgeKind::loop : EdgeKind::odometry});
   placements_.push_back(Placement{node, core::Pose{}, false});
   newest_offset_covariance_.setZero();
-  links_.push_back({link.T_a_b, link.covariance.cast<float>()});
+  chain_.append(keyframe.T_world_cam, link.covariance);
+  if (keyframe.has_appearance()) {
+    candidate_marks_.emplace_back(id, chain_.last());
+  }
   keyframes_.push_back(std::move(keyframe));
 
   std::vector<LoopCandidate> candidates;
@@ -180,6 +187,9 @@ void LoopClosure::handle_revisit(const std::vector<LoopCandidate>& candidates,
   Keyframe& newest = keyframes_.back();
   keyframe_bytes_ -= newest.memory_bytes();
   newest.release_appearance();
+  if (!candidate_marks_.empty() && candidate_marks_.back().first == newest.id) {
+    candidate_marks_.pop_back();  // no longer a candidate
+  }
   keyframe_bytes_ += newest.memory_bytes();
   ++released_;
   const auto accepted = std::count_if(candidates.begin(), candidates.end(),
@@ -225,8 +235,8 @@ void LoopClosure::merge_newest(const LoopCandidate& c, const RelativePose& in, c
 }
 
 std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
-  // The chain's covariance of T_i_j for every earlier i, compounded backwards from the new
-  // keyframe j along the odometry edges (conservative after loops: it ignores them).
+  // The chain's covariance of T_i_j for every earlier candidate i, from the odometry edges
+  // (conservative after loops: it ignores them), by prefix sums (chain_covariance.hpp).
   std::vector<Reachable> reachable;
   const std::size_t j = keyframes_.size() - 1;
   if (j < config_.min_keyframe_separation) {
@@ -234,17 +244,14 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
   }
   const core::Pose T_world_j = keyframe_pose(j, graph_);
   const double r2 = config_.view_radius_m * config_.view_radius_m;
-  core::Pose T_i_j;  // identity at i = j
-  Mat6 C_i_j = Mat6::Zero();
-  for (std::size_t i = j; i-- > 0;) {
-    C_i_j = compound_covariance(links_[i].T_a_b, links_[i].covariance.cast<double>(), T_i_j, C_i_j);
-    T_i_j = core::compose(links_[i].T_a_b, T_i_j);
-    if (i + config_.min_keyframe_separation > j || !keyframes_[i].has_appearance()) {
-      continue;  // too near along the chain, or a released revisit
+  for (auto mark = candidate_marks_.rbegin(); mark != candidate_marks_.rend(); ++mark) {
+    const std::size_t i = mark->first;
+    if (i + config_.min_keyframe_separation > j) {
+      continue;  // too near along the chain
     }
     const core::Pose T_predicted =
         core::compose(core::inverse(keyframe_pose(i, graph_)), T_world_j);
-    const Mat6 C_chain = config_.chain_covariance_scale * C_i_j;
+    const Mat6 C_chain = config_.chain_covariance_scale * chain_.to_last(mark->second);
     const Mat3 C_reach = C_chain.topLeftCorner<3, 3>() + r2 * Mat3::Identity();
     const double d2 = mahalanobis2<3>(T_predicted.t, C_reach);
     const double angle = core::rotation_angle_between(core::quat_identity(), T_predicted.q);

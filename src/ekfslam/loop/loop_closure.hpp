@@ -24,6 +24,7 @@
 
 #include "ekfslam/core/pose.hpp"
 #include "ekfslam/core/random.hpp"
+#include "ekfslam/loop/chain_covariance.hpp"
 #include "ekfslam/loop/keyframe.hpp"
 #include "ekfslam/loop/loop_config.hpp"
 #include "ekfslam/loop/pose_graph.hpp"
@@ -123,12 +124,6 @@ class LoopClosure {
     core::Pose offset;
     bool merged = false;
   };
-  /// The online relative pose of consecutive keyframes and its covariance, in single
-  /// precision: the chain the reachability gate compounds (docs/loop_closure.md, "Memory").
-  struct Link {
-    core::Pose T_a_b;
-    Eigen::Matrix<float, 6, 6> covariance = Eigen::Matrix<float, 6, 6>::Identity();
-  };
   /// The earlier keyframes that pass the reachability gate, most reachable first.
   std::vector<Reachable> reachable_keyframes();
   /// Tests a candidate; when it is accepted, adds its loop edge and sets C_loop to its
@@ -152,7 +147,11 @@ class LoopClosure {
   PoseGraph graph_;
   std::deque<Keyframe> keyframes_;
   std::deque<Placement> placements_;  ///< placements_[i]: keyframe i's
-  std::deque<Link> links_;            ///< links_[i]: keyframe i → i + 1 (online)
+  /// The online chain of keyframes (their odometry links), for the reachability gate.
+  ChainCovariance chain_;
+  /// The keyframes that keep their keypoints (the only candidates), by id, with their marks
+  /// on chain_.
+  std::deque<std::pair<std::size_t, ChainCovariance::Mark>> candidate_marks_;
   /// The covariance of the newest keyframe's offset from its node (zero on its own node).
   Mat6 newest_offset_covariance_ = Mat6::Zero();
   /// The edges made by merges, by their (from, to) nodes: where the next such edge is fused.
