@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/sim/simulation.hpp"
+#include "ekfslam/sim/tof_camera.hpp"
 #include "progress_line.hpp"
 
 namespace ekfslam::app {
@@ -23,6 +24,7 @@ struct SimulateOptions {
   std::size_t frames = 0;
   double speed = 0.0;
   double fps = 0.0;
+  double noise_scale = 1.0;
   bool quiet = false;
 };
 
@@ -54,6 +56,7 @@ int run_simulate(const SimulateOptions& opt) {
   if (opt.fps > 0.0) {
     options.fps = opt.fps;
   }
+  options.camera = sim::with_sensor_noise_scaled(options.camera, opt.noise_scale);
   std::optional<ProgressLine> progress;  // its total is known once the loop is built
   const sim::SimulationStats stats =
       sim::simulate(scenario, opt.out, options, [&](std::size_t written, std::size_t total) {
@@ -64,9 +67,11 @@ int run_simulate(const SimulateOptions& opt) {
       });
   progress.reset();  // erases the line
   std::printf("scenario:   %s (%s)\n", scenario.name.c_str(), scenario.description.c_str());
-  std::printf("wrote:      %s (%zu frames, loop %.2f m at %.2f m/s, %.1f frames/s, seed %llu)\n",
-              opt.out.c_str(), stats.frames, stats.path_length_m, options.speed_mps, options.fps,
-              static_cast<unsigned long long>(opt.seed));
+  std::printf(
+      "wrote:      %s (%zu frames, loop %.2f m at %.2f m/s, %.1f frames/s, seed %llu, sensor "
+      "noise x%g)\n",
+      opt.out.c_str(), stats.frames, stats.path_length_m, options.speed_mps, options.fps,
+      static_cast<unsigned long long>(opt.seed), opt.noise_scale);
   std::printf(
       "time:       scene %.0f ms, render %.2f ms/frame (%.0f frames/s), write %.2f "
       "ms/frame\n",
@@ -94,6 +99,11 @@ Subcommand add_simulate_command(CLI::App& app) {
       ->check(CLI::Range(0.01, 5.0));
   cmd->add_option("--fps", opt->fps, "Frames per second (default 10)")
       ->check(CLI::Range(1.0, 100.0));
+  cmd->add_option("--noise-scale", opt->noise_scale,
+                  "Sensor noise σ (amplitude shot and read noise, range phase noise) times the "
+                  "SR4000-like default's")
+      ->check(CLI::Range(0.1, 20.0))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", opt->quiet, kQuietHelp);
   return {cmd, [opt] { return run_simulate(*opt); }};
 }

@@ -31,7 +31,7 @@ TEST(StressSuite, PlansTheSimulatedSequencesAndThoseDerivedFromData) {
   const std::vector<std::string> simulated = {"stress-indoor7-fps3",  "stress-indoor7-fps1.5",
                                               "stress-outdoor2-fps3", "stress-outdoor2-fps1.5",
                                               "stress-lowtexture",    "stress-notexture",
-                                              "stress-fastturn"};
+                                              "stress-fastturn",      "stress-indoor6-noise3"};
   EXPECT_EQ(stress_sequence_names(""), simulated);
   std::vector<std::string> all = simulated;
   for (const char* suffix : {"-every10", "-every20", "-degraded"}) {
@@ -48,7 +48,9 @@ TEST(StressSuite, SimulatedSequencesNameKnownScenariosAndLowerTheFrameRate) {
   for (const SimulatedStress& s : stress_simulated_sequences()) {
     EXPECT_NO_THROW((void)sim::find_scenario(s.scenario)) << s.name;
     EXPECT_GT(s.fps, 0.0) << s.name;
+    EXPECT_GT(s.sensor_noise_scale, 0.0) << s.name;
   }
+  EXPECT_DOUBLE_EQ(stress_simulated_sequences().back().sensor_noise_scale, 3.0);
   const auto& derived = stress_derived_sequences();
   ASSERT_EQ(derived.size(), 3u);
   EXPECT_EQ(derived[0].options.step, 10u);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
@@ -115,6 +116,42 @@ TEST(TofCamera, NoiseMatchesTheModel) {
   EXPECT_NEAR(sd_r / sigma_r, 1.0, 0.12);
   EXPECT_NEAR(sd_a / sigma_a, 1.0, 0.12);
   EXPECT_NEAR(sum_r / kFrames, 0.0, 3.0 * sigma_r / std::sqrt(kFrames));
+}
+
+TEST(TofCamera, ScaledSensorNoiseScalesTheMeasuredSigmas) {
+  // The defaults' noise (no blur: one pixel's σ) against with_sensor_noise_scaled(·, 3): the
+  // range's and the amplitude's sample σ over 400 frames grow 3× (within the sampling error).
+  TofCameraConfig config = ideal_camera();
+  const TofCameraConfig defaults;
+  config.amplitude_gain = defaults.amplitude_gain;
+  config.read_noise = defaults.read_noise;
+  config.range_noise_coefficient = defaults.range_noise_coefficient;
+  const RayScene scene = wall_at(1.5);
+  const auto sample_sigmas = [&](const TofCameraConfig& c) {
+    const TofCamera camera(c);
+    core::RandomSource rng(5);
+    const io::Frame truth = TofCamera(ideal_camera()).render(scene, core::Pose{}, 0.0, rng);
+    double r2 = 0.0, a2 = 0.0;
+    constexpr int kFrames = 400;
+    for (int k = 0; k < kFrames; ++k) {
+      const io::Frame f = camera.render(scene, core::Pose{}, 0.0, rng);
+      const double dr = f.range.at<float>(40, 50) - truth.range.at<float>(40, 50);
+      const double da =
+          f.intensity.at<std::uint16_t>(40, 50) - truth.intensity.at<std::uint16_t>(40, 50);
+      r2 += dr * dr;
+      a2 += da * da;
+    }
+    return std::pair{std::sqrt(r2 / kFrames), std::sqrt(a2 / kFrames)};
+  };
+  const auto [r1, a1] = sample_sigmas(config);
+  const auto [r3, a3] = sample_sigmas(with_sensor_noise_scaled(config, 3.0));
+  EXPECT_NEAR(r3 / r1, 3.0, 0.5);
+  EXPECT_NEAR(a3 / a1, 3.0, 0.5);
+  const TofCameraConfig same = with_sensor_noise_scaled(defaults, 1.0);
+  EXPECT_EQ(same.amplitude_gain, defaults.amplitude_gain);
+  EXPECT_EQ(same.range_noise_coefficient, defaults.range_noise_coefficient);
+  EXPECT_THROW((void)with_sensor_noise_scaled(defaults, 0.0), ConfigError);
+  EXPECT_THROW((void)with_sensor_noise_scaled(defaults, std::nan("")), ConfigError);
 }
 
 TEST(TofCamera, RangeNoiseGrowsAsAmplitudeFalls) {

@@ -4,6 +4,7 @@
 #include "ekfslam/benchmark/rendered_sequences.hpp"
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/io/dataset.hpp"
+#include "ekfslam/sim/tof_camera.hpp"
 
 namespace ekfslam::benchmark {
 
@@ -49,21 +50,24 @@ std::vector<Sequence> derive_sequences(const fs::path& data_dir, const fs::path&
 
 const std::vector<SimulatedStress>& stress_simulated_sequences() {
   static const std::vector<SimulatedStress> all = {
-      {"stress-indoor7-fps3", "paper-indoor-7", 3.0, 0.3,
+      {"stress-indoor7-fps3", "paper-indoor-7", 3.0, 0.3, 1.0,
        "low frame rate: paper-indoor-7 at 3 frames/s (10 cm a frame)"},
-      {"stress-indoor7-fps1.5", "paper-indoor-7", 1.5, 0.3,
+      {"stress-indoor7-fps1.5", "paper-indoor-7", 1.5, 0.3, 1.0,
        "low frame rate: paper-indoor-7 at 1.5 frames/s (20 cm a frame)"},
-      {"stress-outdoor2-fps3", "paper-outdoor-2", 3.0, 0.3,
+      {"stress-outdoor2-fps3", "paper-outdoor-2", 3.0, 0.3, 1.0,
        "low frame rate: paper-outdoor-2 at 3 frames/s (10 cm a frame)"},
-      {"stress-outdoor2-fps1.5", "paper-outdoor-2", 1.5, 0.3,
+      {"stress-outdoor2-fps1.5", "paper-outdoor-2", 1.5, 0.3, 1.0,
        "low frame rate: paper-outdoor-2 at 1.5 frames/s (20 cm a frame)"},
-      {"stress-lowtexture", "stress-lowtexture", 10.0, 0.3,
+      {"stress-lowtexture", "stress-lowtexture", 10.0, 0.3, 1.0,
        "low texture: paper-indoor-7's room, its far 40 % (floor, walls, boxes) at half the "
        "texture contrast"},
-      {"stress-notexture", "stress-notexture", 10.0, 0.3,
+      {"stress-notexture", "stress-notexture", 10.0, 0.3, 1.0,
        "no texture: paper-indoor-7's room, its far 40 % (floor, walls, boxes) without texture"},
-      {"stress-fastturn", "stress-fastturn", 10.0, 0.5,
+      {"stress-fastturn", "stress-fastturn", 10.0, 0.5, 1.0,
        "fast turns: a 12 m loop with tight corners at 0.5 m/s"},
+      {"stress-indoor6-noise3", "paper-indoor-6", 10.0, 0.3, 3.0,
+       "noisy sensor: paper-indoor-6 with the amplitude and range noise σ × 3 (keypoints "
+       "σ ≈ 0.65 px against 0.26, range σ ≈ 3 cm at 1.5 m)"},
   };
   return all;
 }
@@ -116,6 +120,7 @@ std::vector<Sequence> prepare_stress_sequences(const fs::path& data_dir,
     Rendering r{s.name, &sim::find_scenario(s.scenario), {}};
     r.options.fps = s.fps;
     r.options.speed_mps = s.speed_mps;
+    r.options.camera = sim::with_sensor_noise_scaled(r.options.camera, s.sensor_noise_scale);
     r.options.seed = simulation.sensor_seed;
     r.options.max_frames = simulation.max_frames;
     renderings.push_back(std::move(r));

@@ -34,6 +34,8 @@ struct SimulatedStress {
   std::string scenario;  ///< sim::find_scenario()
   double fps = 10.0;
   double speed_mps = 0.3;
+  /// The sensor noise's σ times the default's (sim::with_sensor_noise_scaled).
+  double sensor_noise_scale = 1.0;
   std::string stresses;  ///< what it stresses and how it is made (table.md)
 };
 

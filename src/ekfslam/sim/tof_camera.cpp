@@ -42,6 +42,14 @@ void validate(const TofCameraConfig& c) {
   positive(c.sigma_full_confidence_m, "sim.camera.sigma_full_confidence_m");
 }
 
+TofCameraConfig with_sensor_noise_scaled(TofCameraConfig config, double scale) {
+  require_config(std::isfinite(scale) && scale > 0.0, "sensor noise scale", "> 0", scale);
+  config.amplitude_gain *= scale * scale;
+  config.read_noise *= scale;
+  config.range_noise_coefficient *= scale;
+  return config;
+}
+
 TofCamera::TofCamera(const TofCameraConfig& config)
     : config_(config), camera_((validate(config), config.intrinsics)) {
   const int w = camera_.width(), h = camera_.height();

@@ -39,6 +39,12 @@ struct TofCameraConfig {
 /// Checks every field; throws ConfigError naming the first bad one.
 void validate(const TofCameraConfig& config);
 
+/// `config` with its sensor noise `scale` times the SR4000-like default's σ (scale > 0): the
+/// amplitude's shot noise (gain · scale²) and read noise (· scale), and the range's phase noise
+/// (coefficient · scale, so that the confidence falls with it). For stress cases whose
+/// keypoints and ranges are noisier than the defaults' (docs/simulator.md).
+[[nodiscard]] TofCameraConfig with_sensor_noise_scaled(TofCameraConfig config, double scale);
+
 class TofCamera {
  public:
   explicit TofCamera(const TofCameraConfig& config);
