@@ -101,6 +101,20 @@ TEST(Cli, WrongOptionValuesAreRejectedByName) {
   const Result scale = run("info " + dir.path().string() + " --depth-scale -3");
   EXPECT_NE(scale.exit_code, 0);
   EXPECT_TRUE(contains(scale.output, "--depth-scale")) << scale.output;
+  const Result noise = run("simulate --scenario paper-indoor-6 --frames 2 --noise-scale 0 --out " +
+                           (dir.path() / "sim").string());
+  EXPECT_NE(noise.exit_code, 0);
+  EXPECT_TRUE(contains(noise.output, "--noise-scale")) << noise.output;
+}
+
+TEST(Cli, SimulateScalesTheSensorNoise) {
+  test::ScratchDir dir("cli_simulate_noise");
+  const Result r =
+      run("simulate --scenario paper-indoor-6 --frames 2 --noise-scale 3 --quiet --out " +
+          (dir.path() / "noisy").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "sensor noise x3")) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "noisy" / "groundtruth.txt"));
 }
 
 TEST(Cli, RunThenEvalOnASimulatedSequence) {
