@@ -83,6 +83,72 @@ TEST(AnisotropicFit, BeatsHornWhenRangeNoiseDominates) {
   EXPECT_LT(refined_r, 0.6 * horn_r);
 }
 
+/// The fit's cost at T: Σ rᵢᵀ (Σ_dst,i + R Σ_src,i Rᵀ)⁻¹ rᵢ.
+double fit_cost(const std::vector<Vec3>& src, const std::vector<Vec3>& dst,
+                const std::vector<Mat3>& src_cov, const std::vector<Mat3>& dst_cov,
+                const core::Pose& T) {
+  const Mat3 R = T.rotation();
+  double cost = 0.0;
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    const Vec3 r = dst[i] - T.transform(src[i]);
+    cost += r.dot(Eigen::LLT<Mat3>(dst_cov[i] + R * src_cov[i] * R.transpose()).solve(r));
+  }
+  return cost;
+}
+
+TEST(AnisotropicFit, NeverEndsAboveItsStartOnNearlyDegenerateResamples) {
+  // As the bootstrap resamples VRO's inliers: 8 pairs with ToF-like noise, drawn with
+  // replacement, so that some resamples hold 3–4 distinct points, nearly collinear. Gauss–
+  // Newton without a step check took such a resample kilometres away (an ekf run on
+  // stress-notexture with vro.fit: anisotropic, 2026-12-24: a bootstrap covariance of 10⁹
+  // m², and a cost above Horn's start in 5 of these 300 trials). The refined cost must never
+  // be above Horn's; with well-spread points the refit stays near it too (along one edge the
+  // rotation about the edge is not determined: a refit metres away can fit better, and it is
+  // the bootstrap's spread that says so, VisualRangeOdometry.UninformativeCovarianceIsAFailure).
+  core::RandomSource rng(4);
+  int refined_count = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    NoisyPairs s = make_pairs(rng, 8, 0.03, 0.002);
+    if (trial % 2 == 1) {
+      // Keypoints along one edge (a box's corner, as on a textureless wall): 1.5 m long,
+      // 1 cm across.
+      for (std::size_t i = 0; i < 8; ++i) {
+        const Vec3 p_src(0.3 + rng.normal(0.0, 0.01), -0.75 + 0.2 * static_cast<double>(i),
+                         3.0 + rng.normal(0.0, 0.01));
+        s.src_cov[i] = ray_covariance(p_src, 0.03, 0.002);
+        s.dst_cov[i] = ray_covariance(s.T_dst_src.transform(p_src), 0.03, 0.002);
+        s.src[i] = p_src + draw(rng, s.src_cov[i]);
+        s.dst[i] = s.T_dst_src.transform(p_src) + draw(rng, s.dst_cov[i]);
+      }
+    }
+    std::vector<Vec3> src(8), dst(8);
+    std::vector<Mat3> src_cov(8), dst_cov(8);
+    for (std::size_t i = 0; i < 8; ++i) {
+      const std::size_t j = rng.uniform_index(8);
+      src[i] = s.src[j];
+      dst[i] = s.dst[j];
+      src_cov[i] = s.src_cov[j];
+      dst_cov[i] = s.dst_cov[j];
+    }
+    const auto horn = core::fit_rigid_transform(src, dst);
+    if (!horn) {
+      continue;
+    }
+    const auto refined = refine_rigid_transform(src, dst, src_cov, dst_cov, *horn);
+    if (!refined) {
+      continue;
+    }
+    ++refined_count;
+    EXPECT_LE(fit_cost(src, dst, src_cov, dst_cov, *refined),
+              fit_cost(src, dst, src_cov, dst_cov, *horn) * (1.0 + 1e-9) + 1e-12)
+        << "trial " << trial;
+    if (trial % 2 == 0) {
+      EXPECT_LT((refined->t - horn->t).norm(), 1.0) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(refined_count, 200);
+}
+
 TEST(AnisotropicFit, BadInputIsAFailureValue) {
   core::RandomSource rng(3);
   NoisyPairs s = make_pairs(rng, 10, 0.01, 0.001);

@@ -129,6 +129,24 @@ TEST(VisualRangeOdometry, SameSeedSameResult) {
   EXPECT_EQ(results[0].q, results[1].q);
 }
 
+TEST(VisualRangeOdometry, UninformativeCovarianceIsAFailure) {
+  const VroConfig config;  // failure σ: 0.5 m, 0.2 per quaternion component
+  Mat7 Q = 1e-4 * Mat7::Identity();
+  EXPECT_FALSE(uninformative_covariance(Q, config));
+  Q(1, 1) = 0.26;  // σ 0.51 m
+  EXPECT_TRUE(uninformative_covariance(Q, config));
+  Q(1, 1) = 0.24;
+  EXPECT_FALSE(uninformative_covariance(Q, config));
+  Q(5, 5) = 0.05;  // σ 0.22
+  EXPECT_TRUE(uninformative_covariance(Q, config));
+  Q(5, 5) = std::nan("");
+  EXPECT_TRUE(uninformative_covariance(Q, config));
+  // The failure covariance itself is not more uncertain than a failure.
+  const Eigen::Matrix<double, 7, 1> failure =
+      (Eigen::Matrix<double, 7, 1>() << 0.25, 0.25, 0.25, 0.04, 0.04, 0.04, 0.04).finished();
+  EXPECT_FALSE(uninformative_covariance(Mat7(failure.asDiagonal()), config));
+}
+
 TEST(VisualRangeOdometry, RejectsAnInvalidConfiguration) {
   VroConfig c;
   c.ransac.min_inliers = 2;

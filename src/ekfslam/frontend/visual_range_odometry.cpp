@@ -115,6 +115,13 @@ const char* to_string(GuidedPrior prior) {
   return "unknown";
 }
 
+bool uninformative_covariance(const Mat7& covariance, const VroConfig& config) {
+  const double st2 = config.failure_sigma_translation_m * config.failure_sigma_translation_m;
+  const double sq2 = config.failure_sigma_rotation * config.failure_sigma_rotation;
+  const auto d = covariance.diagonal();
+  return !d.allFinite() || (d.head<3>().array() > st2).any() || (d.tail<4>().array() > sq2).any();
+}
+
 VisualRangeOdometry::VisualRangeOdometry(const VroConfig& config)
     : config_(config), extractor_(config.features) {
   validate(config_);
@@ -294,7 +301,7 @@ VroResult VisualRangeOdometry::fit_matches(const std::vector<Match>& matches,
   const auto covariance =
       bootstrap_covariance(src_in, dst_in, T_prev_cur, config_.bootstrap, rng, src_cov, dst_cov);
   result.timing.covariance_ms = core::ms_since(t0);
-  if (!covariance) {
+  if (!covariance || uninformative_covariance(*covariance, config_)) {
     return failure(VroStatus::no_covariance, result);
   }
   result.status = VroStatus::ok;

@@ -71,13 +71,21 @@ enum class VroStatus {
   too_few_keypoints,  ///< the frame has fewer usable keypoints than ransac.min_inliers
   too_few_matches,
   too_few_inliers,
-  degenerate,     ///< RANSAC found no non-degenerate sample
-  no_covariance,  ///< the bootstrap failed (degenerate inlier set)
-  frozen_frame,   ///< the frame repeats the reference frame exactly (a frozen sensor)
+  degenerate,  ///< RANSAC found no non-degenerate sample
+  /// the bootstrap failed (degenerate inlier set), or its spread is wider than a failure's
+  /// (uninformative_covariance)
+  no_covariance,
+  frozen_frame,  ///< the frame repeats the reference frame exactly (a frozen sensor)
 };
 
 /// "ok", "first_frame", "too_few_keypoints", ...
 const char* to_string(VroStatus status);
+
+/// Whether a step's covariance (7×7 over [Δr, Δq]) says less than a failed step's: some
+/// variance of Δr above failure_sigma_translation_m² or of Δq above failure_sigma_rotation².
+/// Such a step is a failure (no_covariance): inliers that do not determine the motion (nearly
+/// collinear points, whose bootstrap refits scatter by metres) are no measurement.
+[[nodiscard]] bool uninformative_covariance(const Mat7& covariance, const VroConfig& config);
 
 /// The motion prior of the guided retry a step ended with (VroConfig::guided_retry).
 enum class GuidedPrior {
