@@ -30,6 +30,17 @@ TofCameraConfig ideal_camera() {
   return c;
 }
 
+/// The pinhole sensor with the defaults' amplitude and range noise (still no blur: each
+/// pixel's noise is its own).
+TofCameraConfig noisy_pinhole_camera() {
+  TofCameraConfig c = ideal_camera();
+  const TofCameraConfig defaults;
+  c.amplitude_gain = defaults.amplitude_gain;
+  c.read_noise = defaults.read_noise;
+  c.range_noise_coefficient = defaults.range_noise_coefficient;
+  return c;
+}
+
 /// The plane z = distance (a large box face facing −Z), textured.
 RayScene wall_at(double distance) {
   RayScene scene;
@@ -87,11 +98,7 @@ TEST(TofCamera, TextureStaysOnTheSurfaceWhenTheCameraMoves) {
 }
 
 TEST(TofCamera, NoiseMatchesTheModel) {
-  TofCameraConfig config = ideal_camera();
-  const TofCameraConfig defaults;
-  config.amplitude_gain = defaults.amplitude_gain;
-  config.read_noise = defaults.read_noise;
-  config.range_noise_coefficient = defaults.range_noise_coefficient;
+  const TofCameraConfig config = noisy_pinhole_camera();
   const TofCamera noisy(config);
   const TofCamera clean(ideal_camera());
   const RayScene scene = wall_at(1.5);
@@ -121,11 +128,7 @@ TEST(TofCamera, NoiseMatchesTheModel) {
 TEST(TofCamera, ScaledSensorNoiseScalesTheMeasuredSigmas) {
   // The defaults' noise (no blur: one pixel's σ) against with_sensor_noise_scaled(·, 3): the
   // range's and the amplitude's sample σ over 400 frames grow 3× (within the sampling error).
-  TofCameraConfig config = ideal_camera();
-  const TofCameraConfig defaults;
-  config.amplitude_gain = defaults.amplitude_gain;
-  config.read_noise = defaults.read_noise;
-  config.range_noise_coefficient = defaults.range_noise_coefficient;
+  const TofCameraConfig config = noisy_pinhole_camera();
   const RayScene scene = wall_at(1.5);
   const auto sample_sigmas = [&](const TofCameraConfig& c) {
     const TofCamera camera(c);
@@ -147,6 +150,7 @@ TEST(TofCamera, ScaledSensorNoiseScalesTheMeasuredSigmas) {
   const auto [r3, a3] = sample_sigmas(with_sensor_noise_scaled(config, 3.0));
   EXPECT_NEAR(r3 / r1, 3.0, 0.5);
   EXPECT_NEAR(a3 / a1, 3.0, 0.5);
+  const TofCameraConfig defaults;
   const TofCameraConfig same = with_sensor_noise_scaled(defaults, 1.0);
   EXPECT_EQ(same.amplitude_gain, defaults.amplitude_gain);
   EXPECT_EQ(same.range_noise_coefficient, defaults.range_noise_coefficient);
