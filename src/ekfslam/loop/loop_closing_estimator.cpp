@@ -168,31 +168,26 @@ std::vector<pipeline::MapFeature> LoopClosingEstimator::map() const {
   return features;
 }
 
-io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
-  const PoseGraph& graph = loop_.final_graph();  // the loops that waited solved too
+template <typename KeyframePose>
+io::Trajectory LoopClosingEstimator::trajectory_through(const KeyframePose& keyframe_pose) const {
   io::Trajectory trajectory;
   trajectory.reserve(steps_.size());
   for (const StepRecord& s : steps_) {
-    const core::Pose T_world_cam =
-        s.keyframe == StepRecord::no_keyframe
-            ? s.T_keyframe_cam
-            : core::compose(loop_.keyframe_pose(s.keyframe, graph), s.T_keyframe_cam);
+    const core::Pose T_world_cam = s.keyframe == StepRecord::no_keyframe
+                                       ? s.T_keyframe_cam
+                                       : core::compose(keyframe_pose(s.keyframe), s.T_keyframe_cam);
     trajectory.push_back({s.timestamp, T_world_cam});
   }
   return trajectory;
 }
 
+io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
+  const PoseGraph& graph = loop_.final_graph();  // the loops that waited solved too
+  return trajectory_through([&](std::size_t k) { return loop_.keyframe_pose(k, graph); });
+}
+
 io::Trajectory LoopClosingEstimator::filter_trajectory() const {
-  io::Trajectory trajectory;
-  trajectory.reserve(steps_.size());
-  for (const StepRecord& s : steps_) {
-    const core::Pose T_world_cam =
-        s.keyframe == StepRecord::no_keyframe
-            ? s.T_keyframe_cam
-            : core::compose(loop_.keyframes()[s.keyframe].T_world_cam, s.T_keyframe_cam);
-    trajectory.push_back({s.timestamp, T_world_cam});
-  }
-  return trajectory;
+  return trajectory_through([&](std::size_t k) { return loop_.keyframes()[k].T_world_cam; });
 }
 
 }  // namespace ekfslam::loop

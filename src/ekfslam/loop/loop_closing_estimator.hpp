@@ -90,7 +90,8 @@ class LoopClosingEstimator : public pipeline::Estimator {
   /// process's anchor, with its covariance.
   std::optional<RelativePose> last_keyframe_to_anchor_;
   /// What the trajectories need of a step, compactly (72 bytes; docs/loop_closure.md,
-  /// "Memory"): the filter's online pose is its keyframe's online pose ∘ T_keyframe_cam.
+  /// "Compact records"): the filter's online pose is its keyframe's online pose ∘
+  /// T_keyframe_cam.
   struct StepRecord {
     static constexpr std::uint32_t no_keyframe = 0xffffffffu;  ///< before the first
     double timestamp = 0.0;
@@ -98,6 +99,9 @@ class LoopClosingEstimator : public pipeline::Estimator {
     core::Pose T_keyframe_cam;  ///< online, relative to that keyframe (or the world before it)
   };
   std::deque<StepRecord> steps_;
+  /// Every step, its keyframe's pose given by `keyframe_pose(id)` (world frame).
+  template <typename KeyframePose>
+  io::Trajectory trajectory_through(const KeyframePose& keyframe_pose) const;
   std::vector<LoopCandidate> candidates_;
   CandidateSink sink_;
   std::size_t candidate_count_ = 0;

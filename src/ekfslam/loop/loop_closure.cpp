@@ -123,9 +123,7 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
     // node 0: fixed
     placements_.push_back(Placement{graph_.add_node(keyframe.T_world_cam), core::Pose{}, false});
     chain_ = ChainCovariance(keyframe.T_world_cam);
-    if (keyframe.has_appearance()) {
-      candidate_marks_.emplace_back(id, chain_.last());
-    }
+    mark_if_candidate(keyframe);
     keyframes_.push_back(std::move(keyframe));
     return {};
   }
@@ -144,9 +142,7 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
   placements_.push_back(Placement{node, core::Pose{}, false});
   newest_offset_covariance_.setZero();
   chain_.append(keyframe.T_world_cam, link.covariance);
-  if (keyframe.has_appearance()) {
-    candidate_marks_.emplace_back(id, chain_.last());
-  }
+  mark_if_candidate(keyframe);
   keyframes_.push_back(std::move(keyframe));
 
   std::vector<LoopCandidate> candidates;
@@ -170,6 +166,12 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
     optimize();
   }
   return candidates;
+}
+
+void LoopClosure::mark_if_candidate(const Keyframe& keyframe) {
+  if (keyframe.has_appearance()) {
+    candidate_marks_.emplace_back(keyframe.id, chain_.last());
+  }
 }
 
 void LoopClosure::handle_revisit(const std::vector<LoopCandidate>& candidates,

@@ -124,6 +124,9 @@ class LoopClosure {
     core::Pose offset;
     bool merged = false;
   };
+  /// Keeps `keyframe`'s mark on the chain (its last pose) when it keeps its keypoints, so
+  /// that later keyframes test it.
+  void mark_if_candidate(const Keyframe& keyframe);
   /// The earlier keyframes that pass the reachability gate, most reachable first.
   std::vector<Reachable> reachable_keyframes();
   /// Tests a candidate; when it is accepted, adds its loop edge and sets C_loop to its
