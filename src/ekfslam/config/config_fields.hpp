@@ -158,6 +158,12 @@ void visit_fields(Visitor& v, Config& c) {
     v.integer("pixel_sigma_min_residuals", k.min_residuals, std::size_t{1}, kMaxCount);
     v.number("pixel_sigma_min_px", k.min_sigma_px, 1e-6, 100.0);
     v.number("pixel_sigma_max_px", k.max_sigma_px, 1e-6, 100.0);
+    frontend::RangeNoiseConfig& r = e.range_noise;
+    v.flag("estimate_range_sigma", r.enabled);
+    v.integer("range_sigma_window", r.window, std::size_t{1}, kMaxCount);
+    v.integer("range_sigma_min_residuals", r.min_residuals, std::size_t{1}, kMaxCount);
+    v.number("range_sigma_min_scale", r.min_scale, 1e-6, 1000.0);
+    v.number("range_sigma_max_scale", r.max_scale, 1e-6, 1000.0);
     v.number("initial_sigma_translation_m", e.initial_sigma_translation_m, 1e-9, 10.0);
     v.number("initial_sigma_rotation", e.initial_sigma_rotation, 1e-9, 1.0);
     v.number("search_gate_probability", e.icm.gate_probability, 0.5, 0.999999);

@@ -12,14 +12,13 @@
 // the projection along the epipolar line by f·|t|·σ_range/z², a few hundredths of a pixel at
 // 10 frames/s; it and the fit's own error make the estimate slightly conservative), so
 // |r|²/v is χ²₂. Wrong matches are scattered far wider. Over a window of the last `window`
-// residuals, v is estimated robustly: from the median (χ²₂'s median is 2 ln 2), then refined
-// by the mean of the residuals below χ²₂(0.99)·v, divided by that truncated χ²₂'s mean
-// (1.907), until it settles; σ̂ = √(v/2). All descriptor matches are used, not only RANSAC's
-// inliers: RANSAC's 3-D threshold (a few pixels on a small ToF image) would cut the tail of a
-// large pixel noise and bias σ̂ low. The estimate depends on the frames only, never on the
-// filter's map: the consistency test that uses it still judges the map. ekf and ekf-fr use
-// σ̂ for R only; a new landmark's covariance keeps the configured point noise (measured both
-// ways in docs/method.md).
+// residuals, v is estimated robustly (residual_window.hpp: from the median, χ²₂'s being 2 ln 2,
+// refined by the mean below χ²₂(0.99)·v over that truncated χ²₂'s mean, 1.907); σ̂ = √(v/2). All
+// descriptor matches are used, not only RANSAC's inliers: RANSAC's 3-D threshold (a few pixels on a
+// small ToF image) would cut the tail of a large pixel noise and bias σ̂ low. The estimate depends
+// on the frames only, never on the filter's map: the consistency test that uses it still judges the
+// map. ekf and ekf-fr use σ̂ for R only; a new landmark's covariance keeps the configured point
+// noise (measured both ways in docs/method.md).
 
 #include <cstddef>
 #include <span>
@@ -28,6 +27,7 @@
 #include "ekfslam/camera/pinhole_camera.hpp"
 #include "ekfslam/core/pose.hpp"
 #include "ekfslam/frontend/features.hpp"
+#include "ekfslam/frontend/residual_window.hpp"
 
 namespace ekfslam::frontend {
 
@@ -68,9 +68,7 @@ class KeypointNoiseEstimator {
  private:
   KeypointNoiseConfig config_;
   double sigma_px_;
-  std::vector<double> window_;  ///< a ring buffer of at most config_.window residuals
-  std::size_t next_ = 0;        ///< where the next one goes once the buffer is full
-  std::vector<double> scratch_;
+  ResidualWindow window_;  ///< the last config_.window residuals, χ²₂ each
 };
 
 }  // namespace ekfslam::frontend

@@ -82,6 +82,7 @@ EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlam
       config_(config),
       monitor_(config.consistency),
       keypoint_noise_(config.keypoint_noise, config.update.pixel_sigma_px),
+      range_noise_(config.range_noise),
       rng_(seed),
       with_reset_(with_reset),
       T_world_cam0_(T_world_cam0) {
@@ -117,6 +118,8 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
   }
   measure_keypoint_noise(vro, camera);  // beyond the paper: R of this step (SPEC §4.B)
   diag.pixel_sigma_px = config_.update.pixel_sigma_px;
+  measure_range_noise(vro);  // beyond the paper: the new landmarks' range σ (SPEC §6)
+  diag.range_sigma_scale = range_noise_.scale();
   filter::IndividualCompatibilityResult icm;  // the step's last search (SPEC §4.B)
   std::vector<std::size_t> inliers;           // its LIIs, then its HIIs
   const auto t0 = core::now();
@@ -276,7 +279,7 @@ std::vector<std::size_t> EkfSlamEstimator::initialize_features(
   for (const std::size_t c : chosen) {
     const std::size_t k = candidates[c];
     const frontend::Keypoint& kp = features.keypoints[k];
-    new_features.push_back({kp.p_cam, kp.p_cam_covariance, map_descriptors_.size()});
+    new_features.push_back({kp.p_cam, point_covariance(kp), map_descriptors_.size()});
     added.push_back(k);
     map_descriptors_.push_back(features.descriptors, k);
   }
@@ -433,6 +436,21 @@ void EkfSlamEstimator::measure_keypoint_noise(const frontend::VroResult& vro,
   config_.update.pixel_sigma_px = keypoint_noise_.sigma_px();
 }
 
+void EkfSlamEstimator::measure_range_noise(const frontend::VroResult& vro) {
+  if (config_.range_noise.enabled && vro.ok()) {
+    range_noise_.add(frontend::ray_residuals_sq(vro_.previous_features(), vro_.current_features(),
+                                                vro.descriptor_matches, vro.T_prev_cur));
+  }
+}
+
+Mat3 EkfSlamEstimator::point_covariance(const frontend::Keypoint& keypoint) const {
+  if (!config_.range_noise.enabled) {
+    return keypoint.p_cam_covariance;
+  }
+  return frontend::with_ray_noise_scaled(keypoint.p_cam_covariance, keypoint.p_cam,
+                                         range_noise_.scale());
+}
+
 std::vector<std::size_t> EkfSlamEstimator::record_inlier_nis(
     const filter::IndividualCompatibilityResult& icm, const std::vector<std::size_t>& inliers) {
   std::vector<std::size_t> inlier_features;
@@ -454,7 +472,7 @@ void EkfSlamEstimator::observe_inlier_ranges(const filter::IndividualCompatibili
   for (const std::size_t i : inliers) {
     const filter::IndividuallyCompatibleMatch& m = icm.matches[i];
     const frontend::Keypoint& kp = frame.keypoints[m.keypoint];
-    if (const auto range = filter::range_of_point(m.feature, kp.p_cam, kp.p_cam_covariance)) {
+    if (const auto range = filter::range_of_point(m.feature, kp.p_cam, point_covariance(kp))) {
       ranges.push_back(*range);
     }
   }

@@ -17,6 +17,7 @@
 #include "ekfslam/filter/individual_compatibility.hpp"
 #include "ekfslam/filter/map_management.hpp"
 #include "ekfslam/frontend/keypoint_noise.hpp"
+#include "ekfslam/frontend/range_noise.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
 #include "ekfslam/pipeline/estimator.hpp"
 #include "ekfslam/pipeline/filter_process.hpp"
@@ -48,6 +49,10 @@ struct EkfSlamConfig {
   /// landmark's covariance keeps the configured point noise (docs/method.md: measured both
   /// ways). enabled false keeps the paper's fixed σ.
   frontend::KeypointNoiseConfig keypoint_noise;
+  /// [extension] The noise along a new landmark's ray (its range σ) scaled by the ratio
+  /// measured online from VRO's descriptor matches (frontend/range_noise.hpp); enabled false
+  /// keeps the configured point noise (the paper's).
+  frontend::RangeNoiseConfig range_noise;
   /// Beyond the paper (filter/range_update.hpp): after the pixel updates, observe every
   /// inlier's range in the current frame as well, gated at χ²₁(range_gate_probability).
   bool observe_range = false;
@@ -201,6 +206,10 @@ class EkfSlamEstimator : public Estimator {
   // Beyond the paper: VRO's residuals into the keypoint-noise estimate, which sets R for
   // this step.
   void measure_keypoint_noise(const frontend::VroResult& vro, const camera::PinholeCamera& camera);
+  // Beyond the paper: the range noise's scale of this step (frontend/range_noise.hpp).
+  void measure_range_noise(const frontend::VroResult& vro);
+  // A keypoint's point covariance with the measured range noise.
+  Mat3 point_covariance(const frontend::Keypoint& keypoint) const;
   // SPEC §5: each inlier's prior NIS into its feature's record; the inliers' feature indices.
   [[nodiscard]] std::vector<std::size_t> record_inlier_nis(
       const filter::IndividualCompatibilityResult& icm, const std::vector<std::size_t>& inliers);
@@ -241,6 +250,7 @@ class EkfSlamEstimator : public Estimator {
   EkfSlamConfig config_;
   filter::ConsistencyMonitor monitor_;
   frontend::KeypointNoiseEstimator keypoint_noise_;  ///< sets config_.update.pixel_sigma_px
+  frontend::RangeNoiseEstimator range_noise_;
   core::RandomSource rng_;
   bool with_reset_;
   core::Pose T_world_cam0_;

@@ -66,8 +66,11 @@ struct FilterDiagnostics {
   /// step's updates; 0 when not checked.
   double odometry_d2 = 0.0;
   /// σ [px] of R at this step: the configured one, or the online estimate
-  /// (filter/pixel_noise_estimator.hpp).
+  /// (frontend/keypoint_noise.hpp).
   double pixel_sigma_px = 0.0;
+  /// The factor on the point noise's σ along a new landmark's ray at this step: 1, or the
+  /// online estimate (frontend/range_noise.hpp, ekf.estimate_range_sigma).
+  double range_sigma_scale = 1.0;
   /// The factor on VRO's covariance in the prediction (EkfSlamConfig::shared_odometry; 1
   /// when ignored).
   double odometry_inflation = 1.0;
