@@ -41,7 +41,7 @@ void BM_AddKeyframeAfter(benchmark::State& state) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(loop.add_keyframe(circle_keyframe(k++, false), C));
   }
-  state.counters["keyframes"] = static_cast<double>(loop.keyframes().size());
+  state.counters["keyframes"] = static_cast<double>(loop.keyframe_count());
 }
 BENCHMARK(BM_AddKeyframeAfter)
     ->Arg(1000)

@@ -55,7 +55,8 @@ TEST(LoopClosingEstimator, KeyframesAcrossResetsAndWithoutLoopsItIsEkfFr) {
   ASSERT_GT(resets, 0u);
   EXPECT_EQ(lc.ended_processes(), resets);
   const LoopClosure& loop = lc.loop_closure();
-  const std::deque<Keyframe>& keyframes = loop.keyframes();
+  const std::deque<Keyframe>& keyframes = loop.kept_keyframes();  // no loop here: every one
+  ASSERT_EQ(keyframes.size(), loop.keyframe_count());
   ASSERT_GT(keyframes.size(), 2u);
   EXPECT_LT(keyframes.size(), frames.size());
   EXPECT_EQ(loop.graph().node_count(), keyframes.size());

@@ -49,16 +49,38 @@ std::vector<core::Pose> circle_anchors(std::size_t n, double radius) {
   return anchors;
 }
 
+/// Where a keyframe was placed when it was added (it never moves: a merged keyframe is dropped
+/// once the next is linked, so a run keeps this, as ekf-fr-lc's step records do).
+struct Placed {
+  std::size_t node = 0;
+  core::Pose offset;
+  bool appearance = false;  ///< whether it kept its keypoints
+  std::size_t nodes = 0;    ///< the graph's nodes and edges after it
+  std::size_t edges = 0;
+};
+
 struct LoopRun {
   LoopClosure loop;
   std::vector<LoopCandidate> candidates;
+  std::vector<Placed> placed;  ///< per keyframe
+  /// Every keyframe's pose in `graph` (the run's graph() or final_graph()).
+  std::vector<core::Pose> poses(const PoseGraph& graph) const {
+    std::vector<core::Pose> out;
+    for (const Placed& p : placed) {
+      out.push_back(core::compose(graph.pose(p.node), p.offset));
+    }
+    return out;
+  }
 };
 
 LoopRun run_keyframes(const test::KeyframeSequence& s, const LoopClosureConfig& config = {}) {
-  LoopRun run{LoopClosure(config, 1), {}};
+  LoopRun run{LoopClosure(config, 1), {}, {}};
   for (const Keyframe& kf : s.keyframes) {
     const auto found = run.loop.add_keyframe(kf, s.link_covariance);
     run.candidates.insert(run.candidates.end(), found.begin(), found.end());
+    run.placed.push_back({run.loop.newest_node(), run.loop.newest_offset(),
+                          run.loop.newest_keyframe().has_appearance(),
+                          run.loop.graph().node_count(), run.loop.graph().edges().size()});
   }
   return run;
 }
@@ -79,10 +101,10 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
     const test::KeyframeSequence s =
         test::keyframe_sequence(circle_anchors(16, 5.0), landmarks, 0.05, 0.02, 3.0, rng);
     LoopRun run = run_keyframes(s);
-    ASSERT_EQ(run.loop.keyframes().size(), s.true_poses.size());
+    ASSERT_EQ(run.loop.keyframe_count(), s.true_poses.size());
     // The return to the start is a revisit: a pose on node 0, not a node of its own.
     EXPECT_EQ(run.loop.merged_keyframes(), 1u) << "seed " << seed;
-    EXPECT_EQ(run.loop.node_of(16), 0u) << "seed " << seed;
+    EXPECT_EQ(run.placed[16].node, 0u) << "seed " << seed;
     ASSERT_EQ(run.loop.graph().node_count(), s.true_poses.size() - run.loop.merged_keyframes());
     EXPECT_GT(run.loop.accepted_loops(), 0u) << "seed " << seed;
     bool closes_the_circle = false;
@@ -103,10 +125,7 @@ TEST(LoopClosure, AReturnToTheStartIsFoundVerifiedAndRemovesTheDrift) {
       EXPECT_GE(c.inliers, 10u);
     }
     EXPECT_TRUE(closes_the_circle) << "seed " << seed;
-    std::vector<core::Pose> optimized;
-    for (std::size_t i = 0; i < run.loop.keyframes().size(); ++i) {
-      optimized.push_back(run.loop.keyframe_pose(i, run.loop.graph()));
-    }
+    const std::vector<core::Pose> optimized = run.poses(run.loop.graph());
     std::vector<core::Pose> online;
     for (const Keyframe& kf : s.keyframes) {
       online.push_back(kf.T_world_cam);
@@ -150,17 +169,17 @@ TEST(LoopClosure, ASecondLapKeepsOneKeyframePerPlaceAndStillClosesLoops) {
   // Every second-lap keyframe with an accepted loop to its twin released its keypoints...
   std::size_t revisits = 0;
   for (const LoopCandidate& c : released.candidates) {
-    EXPECT_TRUE(released.loop.keyframes()[c.earlier].has_appearance())
+    EXPECT_TRUE(released.placed[c.earlier].appearance)
         << "a released keyframe was a candidate: " << c.earlier;
     if (c.accepted() && !moved_enough(core::Pose{}, c.T_earlier_later, KeyframeConfig{}) &&
-        !released.loop.keyframes()[c.later].has_appearance()) {
+        !released.placed[c.later].appearance) {
       ++revisits;
     }
   }
   EXPECT_GE(released.loop.released_keyframes(), 8u);
   EXPECT_EQ(released.loop.released_keyframes(), revisits);
   for (std::size_t i = 0; i < 16; ++i) {
-    EXPECT_TRUE(released.loop.keyframes()[i].has_appearance()) << i;  // the first lap's stay
+    EXPECT_TRUE(released.placed[i].appearance) << i;  // the first lap's stay
   }
   EXPECT_LT(released.loop.keyframe_bytes(), all.loop.keyframe_bytes());
   // ... and the loops still hold the second lap to the first.
@@ -176,32 +195,38 @@ TEST(LoopClosure, LapAfterLapTheGraphGrowsWithThePlacesNotTheLaps) {
   LoopClosureConfig node_per_keyframe;
   node_per_keyframe.merge_revisits = false;
   const LoopRun all = run_keyframes(s, node_per_keyframe);
-  LoopRun merged{LoopClosure({}, 1), {}};
+  const LoopRun merged = run_keyframes(s);
   std::vector<std::size_t> nodes, edges;  // after each keyframe
-  for (const Keyframe& kf : s.keyframes) {
-    const auto found = merged.loop.add_keyframe(kf, s.link_covariance);
-    merged.candidates.insert(merged.candidates.end(), found.begin(), found.end());
-    nodes.push_back(merged.loop.graph().node_count());
-    edges.push_back(merged.loop.graph().edges().size());
+  for (const Placed& p : merged.placed) {
+    nodes.push_back(p.nodes);
+    edges.push_back(p.edges);
   }
   const LoopClosure& loop = merged.loop;
-  ASSERT_EQ(loop.keyframes().size(), 49u);
+  ASSERT_EQ(loop.keyframe_count(), 49u);
   EXPECT_EQ(all.loop.graph().node_count(), 49u);
   EXPECT_EQ(all.loop.merged_keyframes(), 0u);
   // Every released revisit was merged (one loop per keyframe), into a first-lap node.
   EXPECT_EQ(loop.merged_keyframes(), loop.released_keyframes());
   EXPECT_EQ(loop.graph().node_count(), 49u - loop.merged_keyframes());
   std::size_t merges = 0;
-  for (std::size_t k = 1; k < loop.keyframes().size(); ++k) {
+  for (std::size_t k = 1; k < loop.keyframe_count(); ++k) {
     if (nodes[k] == nodes[k - 1]) {  // merged: no node of its own
       ++merges;
-      EXPECT_FALSE(loop.keyframes()[k].has_appearance()) << k;
-      EXPECT_LT(loop.node_of(k), 16u) << k;
+      EXPECT_FALSE(merged.placed[k].appearance) << k;
+      EXPECT_LT(merged.placed[k].node, 16u) << k;
     } else {
-      EXPECT_EQ(loop.node_of(k), nodes[k] - 1) << k;
+      EXPECT_EQ(merged.placed[k].node, nodes[k] - 1) << k;
     }
   }
   EXPECT_EQ(merges, loop.merged_keyframes());
+  // Only the keyframes on a node of their own are kept, and the newest.
+  const bool newest_merged = nodes[48] == nodes[47];
+  EXPECT_EQ(loop.kept_keyframes().size(), loop.graph().node_count() + (newest_merged ? 1u : 0u));
+  for (std::size_t k = 1; k < 48; ++k) {
+    if (nodes[k] == nodes[k - 1]) {
+      EXPECT_THROW(static_cast<void>(loop.keyframe_pose(k, loop.graph())), std::out_of_range) << k;
+    }
+  }
   EXPECT_GE(merges, 24u);
   // The third lap adds (almost) nothing: its places have nodes, its edges are fused into the
   // second lap's.
@@ -210,11 +235,8 @@ TEST(LoopClosure, LapAfterLapTheGraphGrowsWithThePlacesNotTheLaps) {
   EXPECT_LE(nodes[48], 16u + 6u);
   // And the estimate is as good as with a node per keyframe (the links' noise leaves both
   // ~0.17 m off mid-lap): every keyframe, and the last at the start.
-  std::vector<core::Pose> with_merges, with_all;
-  for (std::size_t k = 0; k < loop.keyframes().size(); ++k) {
-    with_merges.push_back(loop.keyframe_pose(k, loop.final_graph()));
-    with_all.push_back(all.loop.keyframe_pose(k, all.loop.final_graph()));
-  }
+  const std::vector<core::Pose> with_merges = merged.poses(loop.final_graph());
+  const std::vector<core::Pose> with_all = all.poses(all.loop.final_graph());
   const double rmse_merged = anchor_rmse(with_merges, s.true_poses);
   const double rmse_all = anchor_rmse(with_all, s.true_poses);
   EXPECT_LT(rmse_merged, 1.2 * rmse_all) << rmse_merged << " vs " << rmse_all;

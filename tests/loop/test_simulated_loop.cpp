@@ -85,7 +85,7 @@ TEST(SimulatedLoop, IndoorSixClosesAtTheStartAndTheOptimizedTrajectoryBeatsEkfFr
   std::printf(
       "paper-indoor-6: %zu keyframes, %zu candidates, %zu accepted; ATE ekf-fr %.4f m, "
       "optimized %.4f m; end gap %.3f %% -> %.3f %% of the path\n",
-      loop.keyframes().size(), lc.candidates().size(), loop.accepted_loops(), fr.ate_rmse_m,
+      loop.keyframe_count(), lc.candidates().size(), loop.accepted_loops(), fr.ate_rmse_m,
       optimized.ate_rmse_m, fr.loop_epen_pct, optimized.loop_epen_pct);
   // Measured (2026-12-24, Release): ATE ekf-fr 0.302 m, optimized 0.044 m (0.14×); end gap
   // 5.9 % → 0.083 % of the path; 1 loop accepted, at the return to the start.

@@ -82,7 +82,7 @@ TwinRoomsRun run_twin_rooms(const pipeline::EkfSlamConfig& ekf, std::uint64_t se
       run.ekf_fr.push_back({frame.timestamp, ekf_fr.process(frame).T_world_cam});
     }
   }
-  run.keyframes = lc.loop_closure().keyframes().size();
+  run.keyframes = lc.loop_closure().keyframe_count();
   run.processes = lc.ended_processes() + 1;
   run.candidates = lc.candidates();
   run.accepted = lc.loop_closure().accepted_loops();

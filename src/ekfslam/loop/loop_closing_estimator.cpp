@@ -93,7 +93,7 @@ std::vector<LoopCandidate> LoopClosingEstimator::add_keyframe(
                                  C_anchor_cam);
   }
   Keyframe keyframe = make_keyframe(features, step.T_world_cam, loop_.config().keyframes);
-  keyframe.step = steps_.size();
+  keyframe.step = steps_.size();  // this step's record comes after
   keyframe.timestamp = step.timestamp;
   keyframe.process = process_;
   std::vector<LoopCandidate> found = loop_.add_keyframe(std::move(keyframe), C_previous);
@@ -136,11 +136,16 @@ pipeline::StepResult LoopClosingEstimator::after_filter_step(
   // verification): the solves are what a second thread could take.
   step.ms_per_stage.emplace_back("loop_detection", ms - optimize_ms);
   step.ms_per_stage.emplace_back("loop_optimization", optimize_ms);
-  StepRecord record{step.timestamp, StepRecord::no_keyframe, step.T_world_cam};
-  if (!loop_.keyframes().empty()) {
-    record.keyframe = static_cast<std::uint32_t>(loop_.keyframes().size() - 1);
-    record.T_keyframe_cam =
-        core::compose(core::inverse(loop_.keyframes().back().T_world_cam), step.T_world_cam);
+  StepRecord record{step.timestamp, StepRecord::no_node, step.T_world_cam, step.T_world_cam};
+  if (loop_.keyframe_count() > 0) {
+    const std::size_t node = loop_.newest_node();
+    if (node >= StepRecord::no_node) {
+      throw std::length_error("ekf-fr-lc: more graph nodes than a step record can name");
+    }
+    record.node = static_cast<std::uint32_t>(node);
+    record.T_node_cam = core::compose(
+        loop_.newest_offset(),
+        core::compose(core::inverse(loop_.newest_keyframe().T_world_cam), step.T_world_cam));
   }
   steps_.push_back(record);
   if (loop_.accepted_loops() == 0) {
@@ -168,26 +173,23 @@ std::vector<pipeline::MapFeature> LoopClosingEstimator::map() const {
   return features;
 }
 
-template <typename KeyframePose>
-io::Trajectory LoopClosingEstimator::trajectory_through(const KeyframePose& keyframe_pose) const {
+io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
+  const PoseGraph& graph = loop_.final_graph();  // the loops that waited solved too
   io::Trajectory trajectory;
   trajectory.reserve(steps_.size());
-  for (const StepRecord& s : steps_) {
-    const core::Pose T_world_cam = s.keyframe == StepRecord::no_keyframe
-                                       ? s.T_keyframe_cam
-                                       : core::compose(keyframe_pose(s.keyframe), s.T_keyframe_cam);
-    trajectory.push_back({s.timestamp, T_world_cam});
-  }
+  steps_.for_each([&](const StepRecord& s) {
+    trajectory.push_back({s.timestamp, s.node == StepRecord::no_node
+                                           ? s.T_node_cam
+                                           : core::compose(graph.pose(s.node), s.T_node_cam)});
+  });
   return trajectory;
 }
 
-io::Trajectory LoopClosingEstimator::optimized_trajectory() const {
-  const PoseGraph& graph = loop_.final_graph();  // the loops that waited solved too
-  return trajectory_through([&](std::size_t k) { return loop_.keyframe_pose(k, graph); });
-}
-
 io::Trajectory LoopClosingEstimator::filter_trajectory() const {
-  return trajectory_through([&](std::size_t k) { return loop_.keyframes()[k].T_world_cam; });
+  io::Trajectory trajectory;
+  trajectory.reserve(steps_.size());
+  steps_.for_each([&](const StepRecord& s) { trajectory.push_back({s.timestamp, s.T_world_cam}); });
+  return trajectory;
 }
 
 }  // namespace ekfslam::loop

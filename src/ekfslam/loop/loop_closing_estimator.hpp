@@ -6,7 +6,7 @@
 // across a reset compounded with the reset's link). The reported pose is the filter's
 // corrected through the latest keyframe: T_world_cam = correction ∘ T_world_cam_filter,
 // correction = that keyframe's optimized pose ∘ its online pose⁻¹ (identity until a loop is
-// accepted). optimized_trajectory() re-expresses every step in its latest keyframe.
+// accepted). optimized_trajectory() re-expresses every step in its latest keyframe's node.
 
 #include <cstdint>
 #include <deque>
@@ -19,6 +19,7 @@
 #include "ekfslam/frontend/features.hpp"
 #include "ekfslam/io/trajectory.hpp"
 #include "ekfslam/loop/loop_closure.hpp"
+#include "ekfslam/loop/step_log.hpp"
 #include "ekfslam/pipeline/ekf_slam.hpp"
 
 namespace ekfslam::loop {
@@ -41,7 +42,7 @@ class LoopClosingEstimator : public pipeline::Estimator {
   pipeline::StepResult process_features(double timestamp, frontend::FrameFeatures features,
                                         const camera::PinholeCamera& camera);
 
-  /// Every step so far, each in its latest keyframe as the graph has it now.
+  /// Every step so far, each in its latest keyframe's node as the graph has it now.
   io::Trajectory optimized_trajectory() const;
   /// Every step so far as the filter estimated it, uncorrected: ekf-fr's trajectory.
   io::Trajectory filter_trajectory() const;
@@ -89,19 +90,8 @@ class LoopClosingEstimator : public pipeline::Estimator {
   /// Set when processes ended since the last keyframe: the last keyframe → the running
   /// process's anchor, with its covariance.
   std::optional<RelativePose> last_keyframe_to_anchor_;
-  /// What the trajectories need of a step, compactly (72 bytes; docs/loop_closure.md,
-  /// "Compact records"): the filter's online pose is its keyframe's online pose ∘
-  /// T_keyframe_cam.
-  struct StepRecord {
-    static constexpr std::uint32_t no_keyframe = 0xffffffffu;  ///< before the first
-    double timestamp = 0.0;
-    std::uint32_t keyframe = no_keyframe;  ///< its latest keyframe
-    core::Pose T_keyframe_cam;  ///< online, relative to that keyframe (or the world before it)
-  };
-  std::deque<StepRecord> steps_;
-  /// Every step, its keyframe's pose given by `keyframe_pose(id)` (world frame).
-  template <typename KeyframePose>
-  io::Trajectory trajectory_through(const KeyframePose& keyframe_pose) const;
+  /// What the trajectories need of every step, in a temporary file (step_log.hpp).
+  StepLog steps_;
   std::vector<LoopCandidate> candidates_;
   CandidateSink sink_;
   std::size_t candidate_count_ = 0;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/error.hpp"
@@ -101,22 +102,48 @@ LoopClosure::LoopClosure(const LoopClosureConfig& config, std::uint64_t seed)
                     : 0.0;
 }
 
+std::size_t LoopClosure::index_of(std::size_t id) const {
+  const auto found = std::lower_bound(keyframes_.begin(), keyframes_.end(), id,
+                                      [](const Keyframe& k, std::size_t i) { return k.id < i; });
+  if (found == keyframes_.end() || found->id != id) {
+    throw std::out_of_range("LoopClosure: keyframe " + std::to_string(id) + " is not kept");
+  }
+  return static_cast<std::size_t>(found - keyframes_.begin());
+}
+
 core::Pose LoopClosure::keyframe_pose(std::size_t keyframe, const PoseGraph& graph) const {
-  const Placement& p = placements_.at(keyframe);
+  const Placement& p = placements_[index_of(keyframe)];
   return p.merged ? core::compose(graph.pose(p.node), p.offset) : graph.pose(p.node);
+}
+
+const Keyframe& LoopClosure::newest_keyframe() const {
+  if (keyframes_.empty()) {
+    throw std::logic_error("LoopClosure::newest_keyframe: no keyframe yet");
+  }
+  return keyframes_.back();
+}
+
+std::size_t LoopClosure::newest_node() const {
+  static_cast<void>(newest_keyframe());  // throws before the first
+  return placements_.back().node;
+}
+
+core::Pose LoopClosure::newest_offset() const {
+  static_cast<void>(newest_keyframe());
+  return placements_.back().offset;
 }
 
 core::Pose LoopClosure::correction() const {
   if (keyframes_.empty()) {
     return {};
   }
-  const std::size_t last = keyframes_.size() - 1;
-  return core::compose(keyframe_pose(last, graph_), core::inverse(keyframes_[last].T_world_cam));
+  return core::compose(keyframe_pose(keyframes_.back().id, graph_),
+                       core::inverse(keyframes_.back().T_world_cam));
 }
 
 std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Mat6& C_previous) {
   final_graph_.reset();  // the graph changes
-  const std::size_t id = keyframes_.size();
+  const std::size_t id = keyframe_count_++;
   keyframe.id = id;
   keyframe_bytes_ += keyframe.memory_bytes();
   if (id == 0) {
@@ -139,6 +166,13 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
   const std::size_t node = graph_.add_node(core::compose(graph_.pose(previous.node), in.T_a_b));
   graph_.add_edge({previous.node, node, in.T_a_b, information_from_covariance(in.covariance),
                    previous.merged ? EdgeKind::loop : EdgeKind::odometry});
+  if (previous.merged) {
+    // Linked: nothing needs the merged keyframe any more (its steps were recorded relative
+    // to its node), so memory grows with the places, not the laps.
+    keyframe_bytes_ -= keyframes_.back().memory_bytes();
+    keyframes_.pop_back();
+    placements_.pop_back();
+  }
   placements_.push_back(Placement{node, core::Pose{}, false});
   newest_offset_covariance_.setZero();
   chain_.append(keyframe.T_world_cam, link.covariance);
@@ -161,7 +195,7 @@ std::vector<LoopCandidate> LoopClosure::add_keyframe(Keyframe keyframe, const Ma
     }
     candidates.push_back(c);
   }
-  handle_revisit(candidates, in, C_loop);
+  handle_revisit(candidates, in, previous.node, C_loop);
   if (solve) {
     optimize();
   }
@@ -175,7 +209,7 @@ void LoopClosure::mark_if_candidate(const Keyframe& keyframe) {
 }
 
 void LoopClosure::handle_revisit(const std::vector<LoopCandidate>& candidates,
-                                 const RelativePose& in, const Mat6& C_loop) {
+                                 const RelativePose& in, std::size_t in_from, const Mat6& C_loop) {
   if (!config_.release_revisits) {
     return;
   }
@@ -197,17 +231,18 @@ void LoopClosure::handle_revisit(const std::vector<LoopCandidate>& candidates,
   const auto accepted = std::count_if(candidates.begin(), candidates.end(),
                                       [](const LoopCandidate& c) { return c.accepted(); });
   if (config_.merge_revisits && accepted == 1) {
-    merge_newest(*revisit, in, C_loop);
+    merge_newest(*revisit, in, in_from, C_loop);
   }
 }
 
-void LoopClosure::merge_newest(const LoopCandidate& c, const RelativePose& in, const Mat6& C_loop) {
+void LoopClosure::merge_newest(const LoopCandidate& c, const RelativePose& in, std::size_t in_from,
+                               const Mat6& C_loop) {
   // The newest node's edges are the last two: `in` from the previous keyframe's node, and
   // the loop from the earlier keyframe's node (an own node: it had keypoints).
-  const std::size_t newest = keyframes_.size() - 1;
-  const std::size_t from = placements_[newest - 1].node;
-  const std::size_t to = placements_.at(c.earlier).node;
-  if (placements_[c.earlier].merged || placements_[newest].node + 1 != graph_.node_count() ||
+  const std::size_t from = in_from;
+  const Placement& earlier = placements_[index_of(c.earlier)];
+  const std::size_t to = earlier.node;
+  if (earlier.merged || placements_.back().node + 1 != graph_.node_count() ||
       graph_.edges().size() < 2 || graph_.edges().back().kind != EdgeKind::loop) {
     throw std::logic_error("LoopClosure::merge_newest: the newest keyframe is not mergeable");
   }
@@ -215,7 +250,7 @@ void LoopClosure::merge_newest(const LoopCandidate& c, const RelativePose& in, c
   graph_.pop_edge();  // in
   graph_.pop_node();
   const RelativePose loop{c.T_earlier_later, C_loop};
-  placements_[newest] = {to, loop.T_a_b, true};
+  placements_.back() = {to, loop.T_a_b, true};
   newest_offset_covariance_ = loop.covariance;
   ++merged_;
   if (from == to) {
@@ -240,7 +275,7 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
   // The chain's covariance of T_i_j for every earlier candidate i, from the odometry edges
   // (conservative after loops: it ignores them), by prefix sums (chain_covariance.hpp).
   std::vector<Reachable> reachable;
-  const std::size_t j = keyframes_.size() - 1;
+  const std::size_t j = keyframes_.back().id;
   if (j < config_.min_keyframe_separation) {
     return reachable;
   }
@@ -284,7 +319,8 @@ std::vector<LoopClosure::Reachable> LoopClosure::reachable_keyframes() {
 }
 
 LoopCandidate LoopClosure::test_candidate(const Reachable& r, Mat6& C_loop_out) {
-  const Keyframe& earlier = keyframes_[r.earlier];
+  const std::size_t earlier_index = index_of(r.earlier);
+  const Keyframe& earlier = keyframes_[earlier_index];
   const Keyframe& later = keyframes_.back();
   LoopCandidate c;
   c.earlier = earlier.id;
@@ -355,7 +391,7 @@ LoopCandidate LoopClosure::test_candidate(const Reachable& r, Mat6& C_loop_out) 
     return c;
   }
   c.outcome = CandidateOutcome::accepted;
-  graph_.add_edge({node_of(earlier.id), node_of(later.id), ransac.T_dst_src,
+  graph_.add_edge({placements_[earlier_index].node, placements_.back().node, ransac.T_dst_src,
                    information_from_covariance(C_loop), EdgeKind::loop});
   C_loop_out = C_loop;
   return c;

@@ -11,7 +11,9 @@
 // accepted loop is a loop edge (robust loss); the graph is solved when the loop disagrees
 // with it beyond the loop's own noise. A revisit (a loop to an earlier keyframe within the
 // keyframe spacing) gets no node of its own: it becomes a pose on the earlier keyframe's node
-// (LoopClosureConfig::merge_revisits), so the graph grows with the places, not the laps.
+// (LoopClosureConfig::merge_revisits), so the graph grows with the places, not the laps; and
+// once the next keyframe is linked, nothing of it is kept (docs/loop_closure.md, "Bounded
+// memory").
 
 #include <cstddef>
 #include <cstdint>
@@ -46,7 +48,7 @@ const char* to_string(CandidateOutcome outcome);
 
 /// One candidate pair and what became of it (a line of loops.jsonl).
 struct LoopCandidate {
-  std::size_t earlier = 0;  ///< keyframe ids (LoopClosure::node_of: their graph nodes)
+  std::size_t earlier = 0;  ///< keyframe ids (in the order they were added)
   std::size_t later = 0;
   std::size_t earlier_step = 0;  ///< their steps in the run
   std::size_t later_step = 0;
@@ -67,7 +69,7 @@ class LoopClosure {
  public:
   LoopClosure(const LoopClosureConfig& config, std::uint64_t seed);
 
-  /// Adds a keyframe (its id is set to its index in keyframes()) linked to the previous one by
+  /// Adds a keyframe (its id is set to keyframe_count() before it) linked to the previous one by
   /// their online relative pose with covariance `C_previous` over [δt (previous frame); δθ]
   /// (ignored for the first keyframe: node 0, fixed; replaced by 1 m² / 1 rad² when not
   /// positive definite), tests it against the earlier keyframes, merges it into the earlier
@@ -80,13 +82,21 @@ class LoopClosure {
   core::Pose correction() const;
 
   const LoopClosureConfig& config() const { return config_; }
-  /// Every keyframe, by id (a deque: it grows without copying what it holds).
-  const std::deque<Keyframe>& keyframes() const { return keyframes_; }
-  /// The graph node keyframe `keyframe` is a pose on: its own, or an earlier keyframe's when
-  /// it was merged into it (LoopClosureConfig::merge_revisits).
-  std::size_t node_of(std::size_t keyframe) const { return placements_.at(keyframe).node; }
-  /// Keyframe `keyframe`'s pose in `graph` (graph() or final_graph()): its node's pose, ∘ its
-  /// offset from that node when it was merged.
+  /// Keyframes added so far.
+  std::size_t keyframe_count() const { return keyframe_count_; }
+  /// The keyframes kept, by increasing id: every one on a node of its own, and the newest
+  /// (a merged keyframe is dropped when the next one is added).
+  const std::deque<Keyframe>& kept_keyframes() const { return keyframes_; }
+  /// The newest keyframe (std::logic_error before the first).
+  const Keyframe& newest_keyframe() const;
+  /// The graph node the newest keyframe is a pose on — its own, or an earlier keyframe's when
+  /// it was merged into it (LoopClosureConfig::merge_revisits) — and its pose relative to that
+  /// node (the identity on its own node). Neither changes once the keyframe is added, so the
+  /// steps after it can be recorded relative to that node. std::logic_error before the first.
+  std::size_t newest_node() const;
+  core::Pose newest_offset() const;
+  /// Kept keyframe `keyframe`'s pose in `graph` (graph() or final_graph()): its node's pose,
+  /// ∘ its offset from that node when it was merged. std::out_of_range for an id not kept.
   core::Pose keyframe_pose(std::size_t keyframe, const PoseGraph& graph) const;
   /// The graph as the online estimate uses it (loops that agreed with it within their noise
   /// wait for the next solve, LoopClosureConfig::solve_probability).
@@ -99,7 +109,7 @@ class LoopClosure {
   [[nodiscard]] const PoseGraph& final_graph() const;
   std::size_t accepted_loops() const { return accepted_; }
   const std::vector<PoseGraphSummary>& optimizations() const { return optimizations_; }
-  /// Bytes of the keyframes (Keyframe::memory_bytes, summed, after the releases).
+  /// Bytes of the kept keyframes (Keyframe::memory_bytes, summed, after the releases).
   std::size_t keyframe_bytes() const { return keyframe_bytes_; }
   /// Earlier keyframes that passed the reachability gate, over all keyframes (at most
   /// max_candidates of each keyframe's were tested).
@@ -139,17 +149,21 @@ class LoopClosure {
   /// (LoopClosureConfig::release_revisits) and merges it into that keyframe's node
   /// (merge_revisits). `in` is the edge into its node.
   void handle_revisit(const std::vector<LoopCandidate>& candidates, const RelativePose& in,
-                      const Mat6& C_loop);
-  /// Replaces the newest keyframe's node, whose edges are `in` and the accepted loop `c`, by a
-  /// pose on the earlier keyframe's node; `in` composed with the loop becomes an edge into
-  /// that node (fused with an earlier such edge between the same nodes).
-  void merge_newest(const LoopCandidate& c, const RelativePose& in, const Mat6& C_loop);
+                      std::size_t in_from, const Mat6& C_loop);
+  /// Replaces the newest keyframe's node, whose edges are `in` (from node `in_from`) and the
+  /// accepted loop `c`, by a pose on the earlier keyframe's node; `in` composed with the loop
+  /// becomes an edge into that node (fused with an earlier such edge between the same nodes).
+  void merge_newest(const LoopCandidate& c, const RelativePose& in, std::size_t in_from,
+                    const Mat6& C_loop);
+  /// Where kept keyframe `id` is in keyframes_ (std::out_of_range when it is not kept).
+  std::size_t index_of(std::size_t id) const;
 
   LoopClosureConfig config_;
   core::RandomSource rng_;
   PoseGraph graph_;
-  std::deque<Keyframe> keyframes_;
-  std::deque<Placement> placements_;  ///< placements_[i]: keyframe i's
+  std::deque<Keyframe> keyframes_;    ///< the kept keyframes, by increasing id
+  std::deque<Placement> placements_;  ///< placements_[i]: keyframes_[i]'s
+  std::size_t keyframe_count_ = 0;
   /// The online chain of keyframes (their odometry links), for the reachability gate.
   ChainCovariance chain_;
   /// The keyframes that keep their keypoints (the only candidates), by id, with their marks

@@ -68,10 +68,11 @@ nlohmann::json write_loop_outputs(const std::filesystem::path& dir,
   for (const PoseGraphSummary& s : loop.optimizations()) {
     optimize_ms += s.solve_ms;
   }
-  const std::size_t keyframes = loop.keyframes().size();
-  return {{"keyframes", keyframes},
+  const std::size_t kept = loop.kept_keyframes().size();
+  return {{"keyframes", loop.keyframe_count()},
+          {"kept_keyframes", kept},
           {"keyframe_bytes", loop.keyframe_bytes()},
-          {"bytes_per_keyframe", keyframes > 0 ? loop.keyframe_bytes() / keyframes : 0},
+          {"bytes_per_keyframe", kept > 0 ? loop.keyframe_bytes() / kept : 0},
           {"released_keyframes", loop.released_keyframes()},
           {"processes", estimator.ended_processes() + 1},
           {"merged_keyframes", loop.merged_keyframes()},

@@ -39,8 +39,7 @@ nlohmann::json write_method_outputs(const pipeline::Estimator& estimator,
 std::optional<GraphSize> graph_size(const pipeline::Estimator& estimator) {
   if (const auto* lc = dynamic_cast<const loop::LoopClosingEstimator*>(&estimator)) {
     const loop::LoopClosure& loop = lc->loop_closure();
-    return GraphSize{loop.keyframes().size(), loop.graph().node_count(),
-                     loop.graph().edges().size()};
+    return GraphSize{loop.keyframe_count(), loop.graph().node_count(), loop.graph().edges().size()};
   }
   return std::nullopt;
 }
