@@ -12,23 +12,31 @@
 namespace ekfslam::pipeline {
 namespace {
 
-/// σ of R after 40 steps of the feature scene drawn with pixel σ `drawn_px`.
-double sigma_after_run(double drawn_px, bool estimate) {
-  sim::FeatureSceneConfig scene_config;
-  scene_config.noise.pixel_sigma_px = drawn_px;
+/// The filter's diagnostics after 40 steps of the feature scene drawn with `scene_config`.
+FilterDiagnostics after_run(const sim::FeatureSceneConfig& scene_config,
+                            const EkfSlamConfig& config, std::uint64_t noise_seed) {
   const sim::FeatureScene scene{scene_config};
-  EkfSlamConfig config;
-  config.keypoint_noise.enabled = estimate;
   EkfSlamEstimator ekf({}, config, scene.true_pose(0), 5, /*with_reset=*/false);
-  core::RandomSource noise(17);
-  double sigma = 0.0;
+  core::RandomSource noise(noise_seed);
+  FilterDiagnostics last;
   for (std::size_t k = 0; k < 40; ++k) {
     const StepResult step =
         ekf.process_features(scene.timestamp(k), scene.observe(k, noise), scene.camera());
     EXPECT_TRUE(step.filter.has_value());
-    sigma = step.filter->pixel_sigma_px;
+    if (step.filter) {
+      last = *step.filter;
+    }
   }
-  return sigma;
+  return last;
+}
+
+/// σ of R after 40 steps of the feature scene drawn with pixel σ `drawn_px`.
+double sigma_after_run(double drawn_px, bool estimate) {
+  sim::FeatureSceneConfig scene_config;
+  scene_config.noise.pixel_sigma_px = drawn_px;
+  EkfSlamConfig config;
+  config.keypoint_noise.enabled = estimate;
+  return after_run(scene_config, config, 17).pixel_sigma_px;
 }
 
 TEST(EkfMeasuredPixelNoise, ConvergesToTheKeypointsNoise) {
@@ -47,19 +55,9 @@ TEST(EkfMeasuredPixelNoise, OffKeepsTheConfiguredSigma) {
 /// The range noise's scale after 40 steps of the feature scene, whose keypoints carry the
 /// point-noise model's range σ (× 1).
 double range_scale_after_run(bool estimate) {
-  const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
   EkfSlamConfig config;
   config.range_noise.enabled = estimate;
-  EkfSlamEstimator ekf({}, config, scene.true_pose(0), 5, /*with_reset=*/false);
-  core::RandomSource noise(23);
-  double scale = 0.0;
-  for (std::size_t k = 0; k < 40; ++k) {
-    const StepResult step =
-        ekf.process_features(scene.timestamp(k), scene.observe(k, noise), scene.camera());
-    EXPECT_TRUE(step.filter.has_value());
-    scale = step.filter->range_sigma_scale;
-  }
-  return scale;
+  return after_run({}, config, 23).range_sigma_scale;
 }
 
 TEST(EkfMeasuredRangeNoise, IsOneWhereTheKeypointsCarryTheModelsNoise) {

@@ -57,12 +57,9 @@ void KeypointNoiseEstimator::add(std::span<const double> residuals_sq) {
   if (!config_.enabled) {
     return;
   }
-  window_.add(residuals_sq);
-  if (window_.size() < config_.min_residuals) {
-    return;
+  if (const auto v = window_.add_and_estimate(residuals_sq, config_.min_residuals)) {
+    sigma_px_ = std::clamp(std::sqrt(0.5 * *v), config_.min_sigma_px, config_.max_sigma_px);
   }
-  const double v = window_.variance();
-  sigma_px_ = std::clamp(std::sqrt(0.5 * v), config_.min_sigma_px, config_.max_sigma_px);
 }
 
 }  // namespace ekfslam::frontend

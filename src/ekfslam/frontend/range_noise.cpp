@@ -72,11 +72,9 @@ void RangeNoiseEstimator::add(std::span<const double> residuals_sq) {
   if (!config_.enabled) {
     return;
   }
-  window_.add(residuals_sq);
-  if (window_.size() < config_.min_residuals) {
-    return;
+  if (const auto v = window_.add_and_estimate(residuals_sq, config_.min_residuals)) {
+    scale_ = std::clamp(std::sqrt(*v), config_.min_scale, config_.max_scale);
   }
-  scale_ = std::clamp(std::sqrt(window_.variance()), config_.min_scale, config_.max_scale);
 }
 
 }  // namespace ekfslam::frontend

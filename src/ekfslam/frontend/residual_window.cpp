@@ -34,6 +34,15 @@ void ResidualWindow::add(std::span<const double> residuals_sq) {
   }
 }
 
+std::optional<double> ResidualWindow::add_and_estimate(std::span<const double> residuals_sq,
+                                                       std::size_t min_residuals) {
+  add(residuals_sq);
+  if (window_.size() < min_residuals) {
+    return std::nullopt;
+  }
+  return variance();
+}
+
 double ResidualWindow::variance() {
   if (window_.empty()) {
     return 0.0;

@@ -9,6 +9,7 @@
 // dof · (0.99 − 2 f_{dof+2}(g)) / 0.99, until it settles.
 
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -27,6 +28,9 @@ class ResidualWindow {
   std::size_t size() const { return window_.size(); }
   /// The robust v; 0 for an empty window.
   double variance();
+  /// add(), then the robust v once the window holds at least `min_residuals`.
+  std::optional<double> add_and_estimate(std::span<const double> residuals_sq,
+                                         std::size_t min_residuals);
 
  private:
   std::size_t capacity_;
