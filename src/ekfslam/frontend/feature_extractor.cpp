@@ -14,6 +14,7 @@
 
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/frontend/depth_edge.hpp"
+#include "ekfslam/frontend/range_sampling.hpp"
 #include "ekfslam/frontend/usable_pixels.hpp"
 
 namespace ekfslam::frontend {
@@ -290,20 +291,22 @@ FrameFeatures FeatureExtractor::extract_pass(const io::Frame& frame, const cv::M
 
     Keypoint keypoint;
     keypoint.pixel = Vec2(kp.pt.x, kp.pt.y);
+    const RangeSample sample =
+        sample_range(frame.range, frame.points, keypoint.pixel, u, v,
+                     camera::range_sigma_m(range, config_.point_noise), config_.range_sampling);
     const std::optional<camera::CameraPoint> point =
-        sensor_point
-            ? camera::camera_point_from_sensor(
-                  frame.camera, Vec3((*sensor_point)[0], (*sensor_point)[1], (*sensor_point)[2]),
-                  frame.range_type, config_.point_noise)
-            : camera::camera_point_from_pixel(frame.camera, keypoint.pixel, range, frame.range_type,
-                                              config_.point_noise);
+        sample.sensor_point
+            ? camera::camera_point_from_sensor(frame.camera, *sample.sensor_point, frame.range_type,
+                                               config_.point_noise)
+            : camera::camera_point_from_pixel(frame.camera, keypoint.pixel, sample.range,
+                                              frame.range_type, config_.point_noise);
     if (!point) {
       ++out.dropped_invalid_range;
       continue;
     }
     keypoint.p_cam = point->p_cam;
     keypoint.p_cam_covariance = point->covariance;
-    keypoint.range = range;
+    keypoint.range = sample.range;
     keypoint.response = kp.response;
     keypoint.size = kp.size;
     keypoint.angle = kp.angle;

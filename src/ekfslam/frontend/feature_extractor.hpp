@@ -13,6 +13,7 @@ class Feature2D;
 
 #include "ekfslam/camera/point_noise.hpp"
 #include "ekfslam/frontend/features.hpp"
+#include "ekfslam/frontend/range_sampling.hpp"
 #include "ekfslam/io/frame.hpp"
 
 namespace ekfslam::frontend {
@@ -61,6 +62,9 @@ struct FeatureConfig {
   /// radius 1 and 2 were neutral on the simulated loops and on 7-Scenes, docs/real_data.md).
   int depth_edge_radius_px = 0;
   double depth_edge_sigmas = 6.0;
+  /// Where a keypoint's range is read: its nearest pixel, or interpolated at its subpixel
+  /// position (range_sampling.hpp).
+  RangeSamplingConfig range_sampling;
   /// Noise of a keypoint's 3-D point (its p_cam_covariance).
   camera::PointNoiseConfig point_noise;
 };
