@@ -74,22 +74,5 @@ TEST(RangeSampling, FallsBackToTheNearestPixelAcrossAnEdgeAnInvalidPixelOrTheBor
   EXPECT_FALSE(sample_range(clean.range, {}, pixel, 10, 8, 0.01, kBilinear).interpolated);
 }
 
-TEST(RangeSampling, ByRangeTypeInterpolatesRadialRangesAndReadsZDepthAtTheNearestPixel) {
-  EXPECT_EQ(resolved(RangeSampling::by_range_type, camera::RangeType::radial),
-            RangeSampling::bilinear);
-  EXPECT_EQ(resolved(RangeSampling::by_range_type, camera::RangeType::z_depth),
-            RangeSampling::nearest);
-  for (const RangeSampling fixed : {RangeSampling::nearest, RangeSampling::bilinear}) {
-    for (const camera::RangeType type : {camera::RangeType::radial, camera::RangeType::z_depth}) {
-      EXPECT_EQ(resolved(fixed, type), fixed);
-    }
-  }
-  // Unresolved it reads the nearest pixel.
-  const Ramp ramp;
-  EXPECT_FALSE(sample_range(ramp.range, {}, Vec2(10.3, 7.6), 10, 8, 0.02,
-                            {RangeSampling::by_range_type, 6.0})
-                   .interpolated);
-}
-
 }  // namespace
 }  // namespace ekfslam::frontend

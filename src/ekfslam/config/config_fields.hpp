@@ -121,10 +121,8 @@ void visit_fields(Visitor& v, Config& c) {
     v.integer("depth_edge_radius_px", f.depth_edge_radius_px, 0, 100);
     v.number("depth_edge_sigmas", f.depth_edge_sigmas, 1e-6, 1000.0);
     v.choice("range_sampling", f.range_sampling.mode,
-             ChoiceNames<frontend::RangeSampling>{
-                 {"nearest", frontend::RangeSampling::nearest},
-                 {"bilinear", frontend::RangeSampling::bilinear},
-                 {"by_range_type", frontend::RangeSampling::by_range_type}});
+             ChoiceNames<frontend::RangeSampling>{{"nearest", frontend::RangeSampling::nearest},
+                                                  {"bilinear", frontend::RangeSampling::bilinear}});
     v.number("range_bilinear_max_spread_sigmas", f.range_sampling.max_spread_sigmas, 1e-6, 1000.0);
   });
 

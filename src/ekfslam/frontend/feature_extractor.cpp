@@ -258,8 +258,6 @@ FrameFeatures FeatureExtractor::extract_pass(const io::Frame& frame, const cv::M
   }
 
   const bool has_points = !frame.points.empty();
-  RangeSamplingConfig sampling = config_.range_sampling;
-  sampling.mode = resolved(sampling.mode, frame.range_type);
 
   out.keypoints.reserve(cv_keypoints.size());
   out.descriptors.reserve(cv_keypoints.size());
@@ -295,7 +293,7 @@ FrameFeatures FeatureExtractor::extract_pass(const io::Frame& frame, const cv::M
     keypoint.pixel = Vec2(kp.pt.x, kp.pt.y);
     const RangeSample sample =
         sample_range(frame.range, frame.points, keypoint.pixel, u, v,
-                     camera::range_sigma_m(range, config_.point_noise), sampling);
+                     camera::range_sigma_m(range, config_.point_noise), config_.range_sampling);
     const std::optional<camera::CameraPoint> point =
         sample.sensor_point
             ? camera::camera_point_from_sensor(frame.camera, *sample.sensor_point, frame.range_type,

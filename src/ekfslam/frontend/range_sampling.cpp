@@ -15,13 +15,6 @@ bool valid_range(float r) {
 
 }  // namespace
 
-RangeSampling resolved(RangeSampling mode, camera::RangeType range_type) {
-  if (mode != RangeSampling::by_range_type) {
-    return mode;
-  }
-  return range_type == camera::RangeType::radial ? RangeSampling::bilinear : RangeSampling::nearest;
-}
-
 RangeSample sample_range(const cv::Mat& range, const cv::Mat& points, const Vec2& pixel, int u,
                          int v, double sigma_range_m, const RangeSamplingConfig& config) {
   const bool has_points = !points.empty();
@@ -31,7 +24,7 @@ RangeSample sample_range(const cv::Mat& range, const cv::Mat& points, const Vec2
     const cv::Vec3f& p = points.at<cv::Vec3f>(v, u);
     nearest.sensor_point = Vec3(p[0], p[1], p[2]);
   }
-  if (config.mode != RangeSampling::bilinear) {
+  if (config.mode == RangeSampling::nearest) {
     return nearest;
   }
   const int u0 = static_cast<int>(std::floor(pixel.x()));

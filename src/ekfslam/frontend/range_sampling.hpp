@@ -8,11 +8,7 @@
 // point is off by up to half of it, in VRO and in the landmark it initializes alike.
 // `bilinear` interpolates the four pixels around the keypoint — when all four are valid and
 // their ranges within max_spread_sigmas · σ_range of each other; across a depth edge it falls
-// back to the nearest pixel, whose value at least belongs to one surface. `by_range_type`
-// interpolates radial ranges (a time-of-flight camera: range and intensity from the same
-// pixels) and reads z depth at the nearest pixel (an RGB-D camera: depth registered into the
-// colour image, already resampled and misregistered by pixels at edges; measured in
-// docs/method.md).
+// back to the nearest pixel, whose value at least belongs to one surface.
 
 #include <optional>
 
@@ -23,11 +19,7 @@
 
 namespace ekfslam::frontend {
 
-enum class RangeSampling { nearest, bilinear, by_range_type };
-
-/// The mode for a frame's range: `by_range_type` resolved (bilinear for radial, nearest for z
-/// depth); the others as they are.
-[[nodiscard]] RangeSampling resolved(RangeSampling mode, camera::RangeType range_type);
+enum class RangeSampling { nearest, bilinear };
 
 struct RangeSamplingConfig {
   RangeSampling mode = RangeSampling::nearest;
@@ -43,8 +35,8 @@ struct RangeSample {
 
 /// The range (CV_32FC1) and, when `points` (CV_32FC3) is not empty, the sensor's point at
 /// `pixel` (pixel centres at integers), from the nearest pixel (u, v) — which the caller has
-/// checked valid — or interpolated as the header says (`by_range_type` reads the nearest:
-/// resolve it first). `sigma_range_m` is σ_range at the nearest pixel's range.
+/// checked valid — or interpolated as the header says. `sigma_range_m` is σ_range at the
+/// nearest pixel's range.
 RangeSample sample_range(const cv::Mat& range, const cv::Mat& points, const Vec2& pixel, int u,
                          int v, double sigma_range_m, const RangeSamplingConfig& config);
 
