@@ -9,7 +9,7 @@
 // VRO step gives, for every descriptor match (a in frame k−1, b in frame k), the difference of
 // the ray lengths under the fitted motion
 //   d = |p_b| − |T_prev_cur⁻¹ · p_a|,
-// whose variance under the model is s_mᵀ (Σ_b + R Σ_a Rᵀ) s_m along b's ray û = p_b / |p_b|
+// whose variance under the model is ûᵀ (Σ_b + R Σ_a Rᵀ) û along b's ray û = p_b / |p_b|
 // (R: the rotation of T_prev_cur⁻¹; the pixel noise lies across the ray and hardly moves |p|).
 // If the sensor's ray noise is `scale` times the model's, d² / that variance is scale² · χ²₁;
 // scale² is estimated robustly over the last `window` of them (residual_window.hpp). All

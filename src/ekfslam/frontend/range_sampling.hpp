@@ -14,7 +14,6 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "ekfslam/camera/point_noise.hpp"
 #include "ekfslam/core/types.hpp"
 
 namespace ekfslam::frontend {

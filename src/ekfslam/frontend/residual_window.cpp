@@ -10,7 +10,6 @@ namespace ekfslam::frontend {
 
 ResidualWindow::ResidualWindow(std::size_t capacity, double dof)
     : capacity_(capacity),
-      dof_(dof),
       median_(core::chi_square_quantile(0.5, dof)),
       gate_(core::chi_square_quantile(0.99, dof)),
       truncated_mean_(dof * (0.99 - 2.0 * core::chi_square_density(gate_, dof + 2.0)) / 0.99) {

@@ -34,7 +34,6 @@ class ResidualWindow {
 
  private:
   std::size_t capacity_;
-  double dof_;
   double median_;               ///< χ²(dof)'s median
   double gate_;                 ///< its 99 % quantile
   double truncated_mean_;       ///< E[χ²(dof) | χ²(dof) < gate_]

@@ -235,11 +235,10 @@ void LoopClosure::handle_revisit(const std::vector<LoopCandidate>& candidates,
   }
 }
 
-void LoopClosure::merge_newest(const LoopCandidate& c, const RelativePose& in, std::size_t in_from,
+void LoopClosure::merge_newest(const LoopCandidate& c, const RelativePose& in, std::size_t from,
                                const Mat6& C_loop) {
-  // The newest node's edges are the last two: `in` from the previous keyframe's node, and
-  // the loop from the earlier keyframe's node (an own node: it had keypoints).
-  const std::size_t from = in_from;
+  // The newest node's edges are the last two: `in` from the previous keyframe's node `from`,
+  // and the loop from the earlier keyframe's node (an own node: it had keypoints).
   const Placement& earlier = placements_[index_of(c.earlier)];
   const std::size_t to = earlier.node;
   if (earlier.merged || placements_.back().node + 1 != graph_.node_count() ||

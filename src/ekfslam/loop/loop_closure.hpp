@@ -150,10 +150,10 @@ class LoopClosure {
   /// (merge_revisits). `in` is the edge into its node.
   void handle_revisit(const std::vector<LoopCandidate>& candidates, const RelativePose& in,
                       std::size_t in_from, const Mat6& C_loop);
-  /// Replaces the newest keyframe's node, whose edges are `in` (from node `in_from`) and the
+  /// Replaces the newest keyframe's node, whose edges are `in` (from node `from`) and the
   /// accepted loop `c`, by a pose on the earlier keyframe's node; `in` composed with the loop
   /// becomes an edge into that node (fused with an earlier such edge between the same nodes).
-  void merge_newest(const LoopCandidate& c, const RelativePose& in, std::size_t in_from,
+  void merge_newest(const LoopCandidate& c, const RelativePose& in, std::size_t from,
                     const Mat6& C_loop);
   /// Where kept keyframe `id` is in keyframes_ (std::out_of_range when it is not kept).
   std::size_t index_of(std::size_t id) const;
