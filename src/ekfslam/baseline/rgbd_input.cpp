@@ -66,7 +66,7 @@ RgbdImages RgbdInputConverter::convert(const io::Frame& frame) {
       depth[u] = points ? points[u][2] : factor ? range[u] * factor[u] : range[u];
     }
   }
-  out.grey = frontend::to_detector_image(frame.intensity, intensity_);
+  out.grey = frontend::to_detector_image(frame, intensity_);
   if (!undistort_map_x_.empty()) {
     cv::Mat grey, depth;
     cv::remap(out.grey, grey, undistort_map_x_, undistort_map_y_, cv::INTER_LINEAR,

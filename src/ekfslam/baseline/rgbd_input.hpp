@@ -2,8 +2,8 @@
 // A frame as OpenCV's rgbd odometry reads it: an 8-bit grey image, a z-depth image in
 // metres and a distortion-free pinhole camera matrix.
 //
-//   grey      8-bit intensity as is; 16-bit amplitude through the detector's percentile
-//             stretch (frontend::to_detector_image, features.intensity_*), as our VRO sees it
+//   grey      8-bit intensity as is; 16-bit amplitude through the detector's mapping
+//             (frontend::to_detector_image, features.intensity_*), as our VRO sees it
 //   depth     z of each pixel's 3-D point: the sensor's own point where the frame has them
 //             (SR4000), else z depth as is or radial range · z of the pixel's unit ray (ToF);
 //             0 where the pixel is unusable for our VRO too (invalid range or sensor point,

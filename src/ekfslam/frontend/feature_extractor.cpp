@@ -144,6 +144,17 @@ cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapp
   return stretch_16u(intensity, mapping);
 }
 
+cv::Mat to_detector_image(const io::Frame& frame, const IntensityMapping& mapping) {
+  if (mapping.range_compensation == RangeCompensation::squared &&
+      frame.intensity.type() == CV_16UC1 && !frame.range.empty()) {
+    validate(mapping);
+    return stretch_16u(
+        range_compensated_amplitude(frame.intensity, frame.range, frame.range_type, frame.camera),
+        mapping);
+  }
+  return to_detector_image(frame.intensity, mapping);
+}
+
 struct FeatureExtractor::Detector {
   cv::Ptr<cv::Feature2D> feature2d;
   cv::Ptr<cv::Feature2D> sensitive;  ///< SIFT at the divided contrast (adaptive passes)
@@ -183,7 +194,7 @@ FeatureExtractor& FeatureExtractor::operator=(FeatureExtractor&&) noexcept = def
 
 FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
   validate_frame(frame, "FeatureExtractor");
-  const cv::Mat image = to_detector_image(frame.intensity, config_.intensity);
+  const cv::Mat image = to_detector_image(frame, config_.intensity);
   const float threshold = confidence_threshold(frame, config_.min_confidence_ratio);
   cv::Mat mask;
   if (config_.mask_unusable_pixels) {

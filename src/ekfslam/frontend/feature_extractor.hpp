@@ -13,6 +13,7 @@ class Feature2D;
 
 #include "ekfslam/camera/point_noise.hpp"
 #include "ekfslam/frontend/features.hpp"
+#include "ekfslam/frontend/range_compensation.hpp"
 #include "ekfslam/frontend/range_sampling.hpp"
 #include "ekfslam/io/frame.hpp"
 
@@ -20,13 +21,16 @@ namespace ekfslam::frontend {
 
 enum class FeatureType { sift, orb };
 
-/// How a 16-bit amplitude image becomes the 8-bit image the detector sees: a percentile
+/// How a 16-bit amplitude image becomes the 8-bit image the detector sees: optionally
+/// without the sensor's own light's range falloff (range_compensation.hpp), then a percentile
 /// stretch of the valid pixels, v8 = 255 · clamp((v − lo) / (hi − lo), 0, 1)^(1/gamma),
 /// lo/hi the low/high percentiles. 8-bit images pass through unchanged.
 struct IntensityMapping {
   double low_percentile = 1.0;    ///< in [0, 100)
   double high_percentile = 99.0;  ///< in (low, 100]
   double gamma = 1.0;             ///< > 0; > 1 brightens dark regions
+  /// Applied by the frame's overload of to_detector_image, to 16-bit amplitude only.
+  RangeCompensation range_compensation = RangeCompensation::none;
 };
 
 struct FeatureConfig {
@@ -70,8 +74,13 @@ struct FeatureConfig {
 };
 
 /// Maps a CV_8UC1 or CV_16UC1 intensity image to CV_8UC1 for the detector (see
-/// IntensityMapping). Throws InputError for other types.
+/// IntensityMapping; its range_compensation needs the frame's range, so this overload ignores
+/// it). Throws InputError for other types.
 cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapping);
+
+/// The image the detector sees for `frame`: its 16-bit amplitude range-compensated when the
+/// mapping says so and the frame has a range image, then mapped as above.
+cv::Mat to_detector_image(const io::Frame& frame, const IntensityMapping& mapping);
 
 class FeatureExtractor {
  public:

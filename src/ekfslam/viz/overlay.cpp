@@ -270,8 +270,7 @@ cv::Mat render_overlay(std::size_t frame_index, const pipeline::StepResult& step
   }
   const int scale = image_scale(frame.intensity.rows, config);
   cv::Mat grey_bgr, image;
-  cv::cvtColor(frontend::to_detector_image(frame.intensity, config.intensity), grey_bgr,
-               cv::COLOR_GRAY2BGR);
+  cv::cvtColor(frontend::to_detector_image(frame, config.intensity), grey_bgr, cv::COLOR_GRAY2BGR);
   cv::resize(grey_bgr, image, {}, scale, scale, scale > 1 ? cv::INTER_LINEAR : cv::INTER_NEAREST);
   draw_image_marks(image, step, core::chi_square_quantile(config.gate_probability, 2.0), scale);
 

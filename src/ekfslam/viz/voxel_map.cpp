@@ -80,7 +80,7 @@ void VoxelMap::add_frame(const io::Frame& frame, const core::Pose& T_world_cam) 
   check_image(frame.confidence, CV_32FC1, "confidence", size, true);
   check_image(frame.points, CV_32FC3, "points", size, true);
 
-  const cv::Mat grey = frontend::to_detector_image(frame.intensity, intensity_);
+  const cv::Mat grey = frontend::to_detector_image(frame, intensity_);
   const cv::Mat usable = frontend::usable_pixel_mask(
       frame, frontend::confidence_threshold(frame, config_.min_confidence_ratio));
   const bool sensor_points = !frame.points.empty();
