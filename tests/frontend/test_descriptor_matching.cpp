@@ -229,7 +229,7 @@ void expect_shift_recovered(FeatureType type) {
 
   FeatureConfig config;
   config.type = type;
-  const FeatureExtractor extractor(config);
+  FeatureExtractor extractor(config);
   const FrameFeatures prev = extractor.extract(plane_frame(image));
   const FrameFeatures cur = extractor.extract(plane_frame(shifted));
   const auto matches = match_descriptors(prev.descriptors, cur.descriptors, MatchConfig{});
@@ -264,7 +264,7 @@ TEST(MatchDescriptorsOnImages, OrbRecoversAShift) {
 TEST(MatchDescriptorsRealData, ConsecutiveSevenScenesFramesMatch) {
   EKFSLAM_REQUIRE_SHARED_DATA(dir, "7scenes_1000");
   const auto dataset = io::open_dataset(dir);
-  const FeatureExtractor extractor(FeatureConfig{});
+  FeatureExtractor extractor(FeatureConfig{});
   const FrameFeatures prev = extractor.extract(dataset->frame(0));
   const FrameFeatures cur = extractor.extract(dataset->frame(1));
   EXPECT_GT(prev.keypoints.size(), 200u);
@@ -284,7 +284,7 @@ TEST(MatchDescriptorsRealData, ConsecutiveSevenScenesFramesMatch) {
 TEST(MatchDescriptorsRealData, Sr4000BurstMatchesInPlace) {
   EKFSLAM_REQUIRE_SHARED_DATA(dir, "sr4000_samples/Y1");
   const auto dataset = io::open_dataset(dir);
-  const FeatureExtractor extractor(FeatureConfig{});
+  FeatureExtractor extractor(FeatureConfig{});
   const FrameFeatures prev = extractor.extract(dataset->frame(0));
   const FrameFeatures cur = extractor.extract(dataset->frame(1));
   const auto matches = match_descriptors(prev.descriptors, cur.descriptors, MatchConfig{});

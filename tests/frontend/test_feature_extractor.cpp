@@ -159,7 +159,7 @@ TEST(FeatureExtractor, InvalidConfigurationNamesTheField) {
 }
 
 TEST(FeatureExtractor, MalformedFramesAreInputErrors) {
-  const FeatureExtractor extractor(FeatureConfig{});
+  FeatureExtractor extractor(FeatureConfig{});
   io::Frame frame = plane_frame(blob_texture(kSeed));
   frame.range = cv::Mat(10, 10, CV_32FC1, cv::Scalar(1.0));
   EXPECT_THROW(extractor.extract(frame), InputError);
@@ -174,7 +174,7 @@ TEST(FeatureExtractor, MalformedFramesAreInputErrors) {
 // --- extraction on a synthetic frame ------------------------------------------------------
 
 TEST(FeatureExtractor, SiftKeypointsBackProjectOntoTheRangePlane) {
-  const FeatureExtractor extractor(FeatureConfig{});
+  FeatureExtractor extractor(FeatureConfig{});
   const io::Frame frame = plane_frame(blob_texture(kSeed));
   const FrameFeatures f = extractor.extract(frame);
 
@@ -197,7 +197,7 @@ TEST(FeatureExtractor, SiftKeypointsBackProjectOntoTheRangePlane) {
 }
 
 TEST(FeatureExtractor, RadialRangeIsTheDistanceAlongTheRay) {
-  const FeatureExtractor extractor(FeatureConfig{});
+  FeatureExtractor extractor(FeatureConfig{});
   const FrameFeatures f =
       extractor.extract(plane_frame(blob_texture(kSeed), camera::RangeType::radial));
   ASSERT_GT(f.keypoints.size(), 100u);
@@ -236,7 +236,7 @@ TEST(FeatureExtractor, TheMaskKeepsTheDetectorOffUnusablePixels) {
 TEST(FeatureExtractor, DropsKeypointsWithInvalidRangeAndCountsThem) {
   FeatureConfig config = unmasked();  // the drop logic after detection
   config.depth_edge_radius_px = 0;    // the invalid pixels' neighbours are kept
-  const FeatureExtractor extractor(config);
+  FeatureExtractor extractor(config);
   const cv::Mat image = blob_texture(kSeed);
   const FrameFeatures all = extractor.extract(plane_frame(image));
 
@@ -286,7 +286,7 @@ TEST(FeatureExtractor, DropsKeypointsOnADepthStepAndCountsThem) {
 }
 
 TEST(FeatureExtractor, DropsKeypointsBelowTheConfidenceRatio) {
-  const FeatureExtractor extractor(
+  FeatureExtractor extractor(
       unmasked());  // the drop logic after detection  // ratio 0.5 (SPEC §2.2)
   const cv::Mat image = blob_texture(kSeed);
   const FrameFeatures all = extractor.extract(plane_frame(image));
@@ -316,7 +316,7 @@ TEST(FeatureExtractor, DropsKeypointsBelowTheConfidenceRatio) {
 }
 
 TEST(FeatureExtractor, SensorPointsAreUsedWhenPresent) {
-  const FeatureExtractor extractor(unmasked());  // the drop logic after detection
+  FeatureExtractor extractor(unmasked());  // the drop logic after detection
   io::Frame frame = plane_frame(blob_texture(kSeed));
   frame.points.create(frame.intensity.size(), CV_32FC3);
   for (int v = 0; v < frame.points.rows; ++v) {
@@ -344,7 +344,7 @@ TEST(FeatureExtractor, SensorPointsAreUsedWhenPresent) {
 TEST(FeatureExtractor, OrbGivesBinaryDescriptors) {
   FeatureConfig config;
   config.type = FeatureType::orb;
-  const FeatureExtractor extractor(config);
+  FeatureExtractor extractor(config);
   const FrameFeatures f = extractor.extract(plane_frame(blob_texture(kSeed)));
   ASSERT_GT(f.keypoints.size(), 100u);
   EXPECT_LE(f.detected, 500u);  // max_features 0 → ORB's 500
@@ -372,7 +372,7 @@ TEST(FeatureExtractor, BlankAndSaturatedImagesGiveNoKeypoints) {
   for (const FeatureType type : {FeatureType::sift, FeatureType::orb}) {
     FeatureConfig config;
     config.type = type;
-    const FeatureExtractor extractor(config);
+    FeatureExtractor extractor(config);
     const cv::Size size(176, 144);
     for (const cv::Mat& image :
          {cv::Mat(size, CV_8UC1, cv::Scalar(0)), cv::Mat(size, CV_8UC1, cv::Scalar(255)),

@@ -186,5 +186,84 @@ TEST(RangeCompensation, AColourCamerasImageIsNeverCompensated) {
   EXPECT_EQ(max_difference(to_detector_image(frame, compensate), frame.intensity), 0.0);
 }
 
+TEST(RangeCompensation, TheFalloffExponentOfARawReturnIsMinusTwoAndOfACompensatedOneZero) {
+  const cv::Mat texture = blob_texture(kSeed);
+  const cv::Mat d = receding(texture.size(), 0.01);
+  const camera::PinholeCamera camera(scene_intrinsics());
+  const cv::Mat raw = amplitude_of(texture, d);
+  // The albedo hardly depends on the distance here (the texture's own trend along the ramp
+  // is 0.06), so the slope is the falloff's; compensating adds exactly 2.
+  const double beta_raw = amplitude_falloff_exponent(raw, d, camera::RangeType::radial, camera);
+  EXPECT_NEAR(beta_raw, -2.0, 0.1);
+  const cv::Mat flat = range_compensated_amplitude(raw, d, camera::RangeType::radial, camera);
+  const double beta_flat = amplitude_falloff_exponent(flat, d, camera::RangeType::radial, camera);
+  EXPECT_NEAR(beta_flat, 0.0, 0.1);
+  EXPECT_NEAR(beta_flat - beta_raw, 2.0, 1e-3);
+  // A wall at one distance says nothing about the falloff; nor do too few valid pixels.
+  const cv::Mat wall(texture.size(), CV_32FC1, cv::Scalar(2.0));
+  EXPECT_TRUE(std::isnan(amplitude_falloff_exponent(raw, wall, camera::RangeType::radial, camera)));
+  cv::Mat few(texture.size(), CV_32FC1, cv::Scalar(0.0));
+  d(cv::Rect(0, 0, 9, 9)).copyTo(few(cv::Rect(0, 0, 9, 9)));  // 81 pixels
+  EXPECT_TRUE(std::isnan(amplitude_falloff_exponent(raw, few, camera::RangeType::radial, camera)));
+}
+
+TEST(FalloffVote, FollowsTheMedianOfTheRecentFramesSoThatOneOddFrameDoesNotFlipIt) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  FalloffVote raw;
+  EXPECT_FALSE(raw.compensate(nan));  // nothing measured yet
+  EXPECT_TRUE(raw.compensate(-2.9));
+  EXPECT_TRUE(raw.compensate(-3.1));
+  EXPECT_TRUE(raw.compensate(-0.9));  // one frame above the midpoint
+  EXPECT_TRUE(raw.compensate(nan));   // not measured: the vote stands
+  FalloffVote converted;
+  EXPECT_FALSE(converted.compensate(1.1));
+  EXPECT_FALSE(converted.compensate(-1.5));
+  EXPECT_FALSE(converted.compensate(0.9));
+  // A window of one follows each frame; a sensor that changes mode is followed.
+  FalloffVote one(1);
+  EXPECT_TRUE(one.compensate(-2.0));
+  EXPECT_FALSE(one.compensate(0.5));
+  FalloffVote changes(3);
+  for (int k = 0; k < 3; ++k) {
+    static_cast<void>(changes.compensate(1.0));
+  }
+  EXPECT_FALSE(changes.compensate(-2.0));
+  EXPECT_TRUE(changes.compensate(-2.0));
+  EXPECT_THROW(FalloffVote(0), std::invalid_argument);
+}
+
+TEST(RangeCompensation, AutomaticCompensatesARawReturnAndLeavesACompensatedOne) {
+  const cv::Mat texture = blob_texture(kSeed);
+  io::Frame raw = plane_frame(cv::Mat(), camera::RangeType::radial);
+  raw.range = receding(texture.size(), 0.01);
+  raw.intensity = amplitude_of(texture, raw.range);
+  io::Frame converted = raw;
+  converted.intensity =
+      range_compensated_amplitude(raw.intensity, raw.range, camera::RangeType::radial, raw.camera);
+  IntensityMapping automatic;
+  automatic.range_compensation = RangeCompensation::automatic;
+
+  const DetectorImage from_raw = detector_image(raw, automatic);
+  EXPECT_TRUE(from_raw.range_compensated);
+  EXPECT_NEAR(from_raw.falloff_exponent, -2.0, 0.1);
+  const DetectorImage from_converted = detector_image(converted, automatic);
+  EXPECT_FALSE(from_converted.range_compensated);
+  // Both end as the same image: the falloff removed once, by us or by the sensor.
+  EXPECT_LE(max_difference(from_raw.image, from_converted.image), 2.0);
+
+  // The extractor decides over the frames it has seen: the same in both cases here.
+  FeatureConfig config;
+  config.intensity = automatic;
+  FeatureExtractor extractor(config);
+  EXPECT_TRUE(extractor.extract(raw).range_compensated);
+  const FrameFeatures again = extractor.extract(raw);
+  EXPECT_TRUE(again.range_compensated);
+  EXPECT_NEAR(again.amplitude_falloff, -2.0, 0.1);
+  FeatureExtractor other(config);
+  EXPECT_FALSE(other.extract(converted).range_compensated);
+  // `none` measures nothing.
+  EXPECT_TRUE(std::isnan(detector_image(raw, IntensityMapping{}).falloff_exponent));
+}
+
 }  // namespace
 }  // namespace ekfslam::frontend

@@ -139,7 +139,7 @@ TEST(LoopClosingEstimator, KeyframesAcrossResetsAndWithoutLoopsItIsEkfFr) {
 TEST(LoopClosingEstimator, SiftDescriptorsOfAKeyframeRoundTripExactly) {
   const io::Trajectory truth = sim::wall_trajectory(2);
   const std::vector<io::Frame> frames = test::render_wall_frames(truth);
-  const frontend::FeatureExtractor extractor(frontend::FeatureConfig{});  // SIFT
+  frontend::FeatureExtractor extractor(frontend::FeatureConfig{});  // SIFT
   const frontend::FrameFeatures features = extractor.extract(frames.front());
   ASSERT_GT(features.keypoints.size(), 20u);
   KeyframeConfig config;

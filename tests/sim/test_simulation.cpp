@@ -74,7 +74,7 @@ TEST(Simulation, WritesADatasetTheReadersOpenWithGroundTruth) {
 }
 
 TEST(Simulation, EveryScenarioGivesImagesWithTrackableSiftFeatures) {
-  const frontend::FeatureExtractor sift{frontend::FeatureConfig{}};
+  frontend::FeatureExtractor sift{frontend::FeatureConfig{}};
   const TofCamera camera{TofCameraConfig{}};
   for (const Scenario& scenario : scenarios()) {
     const World world = build_world(scenario);

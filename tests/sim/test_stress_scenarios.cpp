@@ -21,7 +21,7 @@ double mean_keypoints(const World& world, const io::StampedPose& pose) {
   // One detection pass: the scene's texture, not what adaptive detection recovers from it.
   frontend::FeatureConfig one_pass;
   one_pass.min_keypoints = 0;
-  const frontend::FeatureExtractor sift{one_pass};
+  frontend::FeatureExtractor sift{one_pass};
   const TofCamera camera{TofCameraConfig{}};
   constexpr std::uint64_t kSeeds = 5;
   std::size_t keypoints = 0;

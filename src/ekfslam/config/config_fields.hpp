@@ -115,10 +115,11 @@ void visit_fields(Visitor& v, Config& c) {
     v.number("intensity_low_percentile", f.intensity.low_percentile, 0.0, 100.0);
     v.number("intensity_high_percentile", f.intensity.high_percentile, 0.0, 100.0);
     v.number("intensity_gamma", f.intensity.gamma, 1e-3, 100.0);
-    v.choice("intensity_range_compensation", f.intensity.range_compensation,
-             ChoiceNames<frontend::RangeCompensation>{
-                 {"none", frontend::RangeCompensation::none},
-                 {"squared", frontend::RangeCompensation::squared}});
+    v.choice(
+        "intensity_range_compensation", f.intensity.range_compensation,
+        ChoiceNames<frontend::RangeCompensation>{{"none", frontend::RangeCompensation::none},
+                                                 {"squared", frontend::RangeCompensation::squared},
+                                                 {"auto", frontend::RangeCompensation::automatic}});
     v.integer("detection_max_width", f.detection_max_width, 0, 100000);
     v.integer("min_keypoints", f.min_keypoints, 0, 100000);
     v.number("adaptive_contrast_divisor", f.adaptive_contrast_divisor, 1.0, 1000.0);

@@ -144,15 +144,31 @@ cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapp
   return stretch_16u(intensity, mapping);
 }
 
-cv::Mat to_detector_image(const io::Frame& frame, const IntensityMapping& mapping) {
-  if (mapping.range_compensation == RangeCompensation::squared &&
-      frame.intensity.type() == CV_16UC1 && !frame.range.empty()) {
+DetectorImage detector_image(const io::Frame& frame, const IntensityMapping& mapping,
+                             FalloffVote* vote) {
+  DetectorImage out;
+  if (mapping.range_compensation != RangeCompensation::none && frame.intensity.type() == CV_16UC1 &&
+      !frame.range.empty()) {
     validate(mapping);
-    return stretch_16u(
-        range_compensated_amplitude(frame.intensity, frame.range, frame.range_type, frame.camera),
-        mapping);
+    if (mapping.range_compensation == RangeCompensation::automatic) {
+      out.falloff_exponent =
+          amplitude_falloff_exponent(frame.intensity, frame.range, frame.range_type, frame.camera);
+    }
+    out.range_compensated =
+        mapping.range_compensation == RangeCompensation::squared ||
+        (vote ? vote->compensate(out.falloff_exponent)
+              : out.falloff_exponent < kRawFalloffBelow);  // NaN: not compensated
   }
-  return to_detector_image(frame.intensity, mapping);
+  out.image = out.range_compensated
+                  ? stretch_16u(range_compensated_amplitude(frame.intensity, frame.range,
+                                                            frame.range_type, frame.camera),
+                                mapping)
+                  : to_detector_image(frame.intensity, mapping);
+  return out;
+}
+
+cv::Mat to_detector_image(const io::Frame& frame, const IntensityMapping& mapping) {
+  return detector_image(frame, mapping).image;
 }
 
 struct FeatureExtractor::Detector {
@@ -192,9 +208,10 @@ FeatureExtractor::~FeatureExtractor() = default;
 FeatureExtractor::FeatureExtractor(FeatureExtractor&&) noexcept = default;
 FeatureExtractor& FeatureExtractor::operator=(FeatureExtractor&&) noexcept = default;
 
-FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
+FrameFeatures FeatureExtractor::extract(const io::Frame& frame) {
   validate_frame(frame, "FeatureExtractor");
-  const cv::Mat image = to_detector_image(frame, config_.intensity);
+  const DetectorImage detected = detector_image(frame, config_.intensity, &falloff_vote_);
+  const cv::Mat& image = detected.image;
   const float threshold = confidence_threshold(frame, config_.min_confidence_ratio);
   cv::Mat mask;
   if (config_.mask_unusable_pixels) {
@@ -228,6 +245,8 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) const {
     try_pass(1.0, *detector_->sensitive);
   }
   out.camera = frame.camera;
+  out.range_compensated = detected.range_compensated;
+  out.amplitude_falloff = detected.falloff_exponent;
   return out;
 }
 

@@ -3,6 +3,7 @@
 // keypoints without a valid 3-D point or with low confidence dropped, the rest
 // back-projected. OpenCV stays inside this module; callers see frontend::FrameFeatures.
 
+#include <limits>
 #include <memory>
 
 #include <opencv2/core/mat.hpp>
@@ -78,8 +79,21 @@ struct FeatureConfig {
 /// it). Throws InputError for other types.
 cv::Mat to_detector_image(const cv::Mat& intensity, const IntensityMapping& mapping);
 
+/// The image the detector sees for a frame, and how it was made.
+struct DetectorImage {
+  cv::Mat image;  ///< CV_8UC1
+  bool range_compensated = false;
+  /// amplitude_falloff_exponent, measured in the automatic mode (else NaN).
+  double falloff_exponent = std::numeric_limits<double>::quiet_NaN();
+};
+
 /// The image the detector sees for `frame`: its 16-bit amplitude range-compensated when the
-/// mapping says so and the frame has a range image, then mapped as above.
+/// mapping says so and the frame has a range image, then mapped as above. `automatic` asks
+/// `vote` with the frame's measured falloff exponent, or without a vote (one frame alone)
+/// compensates when the exponent is below kRawFalloffBelow.
+[[nodiscard]] DetectorImage detector_image(const io::Frame& frame, const IntensityMapping& mapping,
+                                           FalloffVote* vote = nullptr);
+/// detector_image(frame, mapping).image.
 cv::Mat to_detector_image(const io::Frame& frame, const IntensityMapping& mapping);
 
 class FeatureExtractor {
@@ -96,8 +110,9 @@ class FeatureExtractor {
   /// back-projection of the keypoint at the range image's value at the nearest pixel.
   /// A pixel with no valid range or sensor point counts as dropped_invalid_range even when
   /// its confidence is low too. Throws InputError for a malformed frame (no intensity, or
-  /// range / confidence / points of the wrong type or size).
-  FrameFeatures extract(const io::Frame& frame) const;
+  /// range / confidence / points of the wrong type or size). Not const: the automatic range
+  /// compensation (IntensityMapping) decides over the frames extracted so far.
+  FrameFeatures extract(const io::Frame& frame);
 
   const FeatureConfig& config() const { return config_; }
 
@@ -110,6 +125,7 @@ class FeatureExtractor {
                              cv::Feature2D& detector) const;
   FeatureConfig config_;
   std::unique_ptr<Detector> detector_;
+  FalloffVote falloff_vote_;
 };
 
 struct MatchConfig {

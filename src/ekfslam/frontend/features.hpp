@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -82,6 +83,10 @@ struct FrameFeatures {
   std::size_t dropped_low_confidence = 0;  ///< confidence below the threshold (SPEC §2.2)
   std::size_t dropped_depth_edge = 0;      ///< on a depth discontinuity (depth_edge.hpp)
   int detection_passes = 0;  ///< detector runs (FeatureConfig::min_keypoints: up to 3)
+  /// The detector saw the amplitude range-compensated (range_compensation.hpp), and the
+  /// falloff exponent measured for the automatic choice (NaN when not measured).
+  bool range_compensated = false;
+  double amplitude_falloff = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Index pairs (previous, current) of matched keypoints.

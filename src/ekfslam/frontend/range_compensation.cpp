@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,39 +31,92 @@ std::vector<double> ray_lengths(const camera::PinholeCamera& camera, int width, 
   return lengths;
 }
 
+void check_inputs(const cv::Mat& amplitude, const cv::Mat& range, const char* who) {
+  if (amplitude.type() != CV_16UC1 || range.type() != CV_32FC1 ||
+      amplitude.size() != range.size()) {
+    throw InputError(std::string(who) +
+                     ": needs a CV_16UC1 amplitude and a CV_32FC1 range of the same size, not " +
+                     cv::typeToString(amplitude.type()) + " and " + cv::typeToString(range.type()));
+  }
+}
+
+/// The radial distance of pixel (u, v), or NaN where its range is not valid.
+class RadialDistance {
+ public:
+  RadialDistance(const cv::Mat& range, camera::RangeType range_type,
+                 const camera::PinholeCamera& camera)
+      : range_(range) {
+    if (range_type == camera::RangeType::z_depth) {
+      lengths_ = ray_lengths(camera, range.cols, range.rows);
+    }
+  }
+  double operator()(int u, int v) const {
+    const float r = range_.at<float>(v, u);
+    if (!valid_range(r)) {
+      return std::nan("");
+    }
+    return lengths_.empty() ? static_cast<double>(r)
+                            : r * lengths_[static_cast<std::size_t>(v * range_.cols + u)];
+  }
+
+ private:
+  const cv::Mat& range_;
+  std::vector<double> lengths_;
+};
+
 }  // namespace
+
+double amplitude_falloff_exponent(const cv::Mat& amplitude, const cv::Mat& range,
+                                  camera::RangeType range_type,
+                                  const camera::PinholeCamera& camera) {
+  check_inputs(amplitude, range, "amplitude_falloff_exponent");
+  constexpr std::size_t kMinPixels = 100;
+  constexpr double kMinLogDistanceSpread = 0.1;
+  const RadialDistance distance(range, range_type, camera);
+  double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  for (int v = 0; v < amplitude.rows; ++v) {
+    const auto* a = amplitude.ptr<std::uint16_t>(v);
+    for (int u = 0; u < amplitude.cols; ++u) {
+      const double d = distance(u, v);
+      if (std::isnan(d) || a[u] == 0) {
+        continue;
+      }
+      const double x = std::log(d), y = std::log(static_cast<double>(a[u]));
+      n += 1.0;
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+  }
+  if (n < static_cast<double>(kMinPixels)) {
+    return std::nan("");
+  }
+  const double var_x = sxx / n - (sx / n) * (sx / n);
+  if (!(var_x >= kMinLogDistanceSpread * kMinLogDistanceSpread)) {
+    return std::nan("");
+  }
+  return (sxy / n - (sx / n) * (sy / n)) / var_x;
+}
 
 cv::Mat range_compensated_amplitude(const cv::Mat& amplitude, const cv::Mat& range,
                                     camera::RangeType range_type,
                                     const camera::PinholeCamera& camera) {
-  if (amplitude.type() != CV_16UC1 || range.type() != CV_32FC1 ||
-      amplitude.size() != range.size()) {
-    throw InputError(
-        "range_compensated_amplitude: needs a CV_16UC1 amplitude and a CV_32FC1 "
-        "range of the same size, not " +
-        cv::typeToString(amplitude.type()) + " and " + cv::typeToString(range.type()));
-  }
+  check_inputs(amplitude, range, "range_compensated_amplitude");
   const int w = amplitude.cols, h = amplitude.rows;
-  std::vector<double> lengths;
-  if (range_type == camera::RangeType::z_depth) {
-    lengths = ray_lengths(camera, w, h);
-  }
+  const RadialDistance distance(range, range_type, camera);
   // d² per pixel, NaN where the range is not valid.
   cv::Mat d2(amplitude.size(), CV_64FC1);
   std::vector<double> valid;
   valid.reserve(amplitude.total());
   for (int v = 0; v < h; ++v) {
-    const auto* r = range.ptr<float>(v);
     auto* out = d2.ptr<double>(v);
     for (int u = 0; u < w; ++u) {
-      if (!valid_range(r[u])) {
-        out[u] = std::nan("");
-        continue;
+      const double d = distance(u, v);
+      out[u] = d * d;  // NaN stays NaN
+      if (!std::isnan(d)) {
+        valid.push_back(d * d);
       }
-      const double d = lengths.empty() ? static_cast<double>(r[u])
-                                       : r[u] * lengths[static_cast<std::size_t>(v * w + u)];
-      out[u] = d * d;
-      valid.push_back(d * d);
     }
   }
   if (valid.empty()) {
@@ -96,6 +150,28 @@ cv::Mat range_compensated_amplitude(const cv::Mat& amplitude, const cv::Mat& ran
     }
   }
   return result;
+}
+
+FalloffVote::FalloffVote(std::size_t window) : window_(window) {
+  if (window_ == 0) {
+    throw std::invalid_argument("FalloffVote: the window must hold at least one frame");
+  }
+}
+
+bool FalloffVote::compensate(double exponent) {
+  if (!std::isnan(exponent)) {
+    recent_.push_back(exponent);
+    if (recent_.size() > window_) {
+      recent_.pop_front();
+    }
+  }
+  if (recent_.empty()) {
+    return false;
+  }
+  std::vector<double> sorted(recent_.begin(), recent_.end());
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  return *middle < kRawFalloffBelow;
 }
 
 }  // namespace ekfslam::frontend

@@ -45,6 +45,8 @@ StepResult step_from_vro(double timestamp, const frontend::VroResult& vro,
   step.vro_guided_prior = frontend::to_string(vro.guided);
   step.keypoints = vro.keypoints;
   step.detection_passes = current.detection_passes;
+  step.range_compensated = current.range_compensated;
+  step.amplitude_falloff = current.amplitude_falloff;
   step.matches = vro.matches;
   step.inliers = vro.inliers;
   step.ms_per_stage = {{"features", vro.timing.features_ms},

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -119,6 +120,10 @@ struct StepResult {
   std::string vro_guided_prior = "none";
   std::size_t keypoints = 0;
   int detection_passes = 0;  ///< feature detector runs (FeatureConfig::min_keypoints)
+  /// The detector saw the amplitude range-compensated; the falloff exponent measured for
+  /// features.intensity_range_compensation: auto (NaN when not measured).
+  bool range_compensated = false;
+  double amplitude_falloff = std::numeric_limits<double>::quiet_NaN();
   std::size_t matches = 0;
   std::size_t inliers = 0;
   StageTimes ms_per_stage;

@@ -1,5 +1,7 @@
 #include "ekfslam/pipeline/run_writer.hpp"
 
+#include <cmath>
+
 #include "ekfslam/core/error.hpp"
 #include "ekfslam/core/pose_error.hpp"
 #include "ekfslam/io/output_folder.hpp"
@@ -27,6 +29,10 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
   j["timestamp"] = step.timestamp;
   j["keypoints"] = step.keypoints;
   j["detection_passes"] = step.detection_passes;
+  j["range_compensated"] = step.range_compensated;
+  if (std::isfinite(step.amplitude_falloff)) {  // measured (intensity_range_compensation: auto)
+    j["amplitude_falloff"] = step.amplitude_falloff;
+  }
   j["matches"] = step.matches;
   j["inliers"] = step.inliers;
   j["vro_status"] = step.vro_status;
