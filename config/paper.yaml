@@ -6,6 +6,7 @@
 features:
   detection_max_width: 0   # detect at full resolution (default 320: SIFT on a downscaled image)
   min_keypoints: 0         # one detection pass (default: adaptive detection)
+  intensity_range_compensation: none  # the amplitude as the sensor gives it (default auto)
 vro:
   retry_ratio: 0           # no relaxed-ratio retry after a failed match
   guided_retry: false      # no guided (windowed) matching after a failed retry

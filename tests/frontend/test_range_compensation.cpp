@@ -147,6 +147,13 @@ TEST(RangeCompensation, RejectsWrongTypesAndSizes) {
                InputError);
 }
 
+/// The mapping with the amplitude as the sensor gives it (the default is `automatic`).
+IntensityMapping uncompensated() {
+  IntensityMapping m;
+  m.range_compensation = RangeCompensation::none;
+  return m;
+}
+
 /// The largest absolute difference of two 8-bit images.
 double max_difference(const cv::Mat& a, const cv::Mat& b) {
   double m = 0.0;
@@ -170,12 +177,12 @@ TEST(RangeCompensation, TheDetectorSeesTheSameSurfaceWhereverItsShadingComesFrom
   EXPECT_LE(
       max_difference(to_detector_image(steep, compensate), to_detector_image(shallow, compensate)),
       2.0);
-  EXPECT_GT(max_difference(to_detector_image(steep, IntensityMapping{}),
-                           to_detector_image(shallow, IntensityMapping{})),
+  EXPECT_GT(max_difference(to_detector_image(steep, uncompensated()),
+                           to_detector_image(shallow, uncompensated())),
             100.0);
   // Without the option the frame overload is the image overload.
-  EXPECT_EQ(max_difference(to_detector_image(steep, IntensityMapping{}),
-                           to_detector_image(steep.intensity, IntensityMapping{})),
+  EXPECT_EQ(max_difference(to_detector_image(steep, uncompensated()),
+                           to_detector_image(steep.intensity, uncompensated())),
             0.0);
 }
 
@@ -261,8 +268,9 @@ TEST(RangeCompensation, AutomaticCompensatesARawReturnAndLeavesACompensatedOne) 
   EXPECT_NEAR(again.amplitude_falloff, -2.0, 0.1);
   FeatureExtractor other(config);
   EXPECT_FALSE(other.extract(converted).range_compensated);
-  // `none` measures nothing.
-  EXPECT_TRUE(std::isnan(detector_image(raw, IntensityMapping{}).falloff_exponent));
+  // `none` measures nothing; `automatic` is the default.
+  EXPECT_EQ(IntensityMapping{}.range_compensation, RangeCompensation::automatic);
+  EXPECT_TRUE(std::isnan(detector_image(raw, uncompensated()).falloff_exponent));
 }
 
 }  // namespace

@@ -18,9 +18,13 @@ namespace {
 
 /// SIFT keypoints of the frame at `pose`, averaged over 5 noise draws.
 double mean_keypoints(const World& world, const io::StampedPose& pose) {
-  // One detection pass: the scene's texture, not what adaptive detection recovers from it.
+  // One detection pass on the amplitude as rendered: the scene's texture, not what adaptive
+  // detection recovers from it. (Range-compensated, the untextured stretch is flat, and its
+  // percentile stretch turns the sensor's noise into ~24 unrepeatable keypoints a frame:
+  // docs/method.md, "The amplitude's range falloff".)
   frontend::FeatureConfig one_pass;
   one_pass.min_keypoints = 0;
+  one_pass.intensity.range_compensation = frontend::RangeCompensation::none;
   frontend::FeatureExtractor sift{one_pass};
   const TofCamera camera{TofCameraConfig{}};
   constexpr std::uint64_t kSeeds = 5;

@@ -31,7 +31,7 @@ struct IntensityMapping {
   double high_percentile = 99.0;  ///< in (low, 100]
   double gamma = 1.0;             ///< > 0; > 1 brightens dark regions
   /// Applied by the frame's overload of to_detector_image, to 16-bit amplitude only.
-  RangeCompensation range_compensation = RangeCompensation::none;
+  RangeCompensation range_compensation = RangeCompensation::automatic;
 };
 
 struct FeatureConfig {

@@ -71,12 +71,13 @@ double amplitude_falloff_exponent(const cv::Mat& amplitude, const cv::Mat& range
                                   const camera::PinholeCamera& camera) {
   check_inputs(amplitude, range, "amplitude_falloff_exponent");
   constexpr std::size_t kMinPixels = 100;
+  constexpr int kStride = 2;  // every other row and column: the fit needs thousands, not all
   constexpr double kMinLogDistanceSpread = 0.1;
   const RadialDistance distance(range, range_type, camera);
   double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
-  for (int v = 0; v < amplitude.rows; ++v) {
+  for (int v = 0; v < amplitude.rows; v += kStride) {
     const auto* a = amplitude.ptr<std::uint16_t>(v);
-    for (int u = 0; u < amplitude.cols; ++u) {
+    for (int u = 0; u < amplitude.cols; u += kStride) {
       const double d = distance(u, v);
       if (std::isnan(d) || a[u] == 0) {
         continue;

@@ -33,9 +33,10 @@ enum class RangeCompensation {
 inline constexpr double kRawFalloffBelow = -1.0;
 
 /// The exponent β of A ∝ d^β: the least-squares slope of log A on log d over the pixels with
-/// a valid range and a positive amplitude (d as in range_compensated_amplitude). NaN when it
-/// cannot be told: fewer than 100 such pixels, or distances too alike (the standard deviation
-/// of log d below 0.1, e.g. a wall seen head-on, where compensating would change little).
+/// a valid range and a positive amplitude (d as in range_compensated_amplitude), every other
+/// row and column. NaN when it cannot be told: fewer than 100 such pixels, or distances too alike
+/// (the standard deviation of log d below 0.1, e.g. a wall seen head-on, where compensating would
+/// change little).
 [[nodiscard]] double amplitude_falloff_exponent(const cv::Mat& amplitude, const cv::Mat& range,
                                                 camera::RangeType range_type,
                                                 const camera::PinholeCamera& camera);
