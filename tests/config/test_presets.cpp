@@ -31,6 +31,9 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_EQ(vro.features.detection_max_width, 0);
   EXPECT_EQ(vro.features.min_keypoints, 0);
   EXPECT_EQ(vro.features.depth_edge_radius_px, 0);
+  EXPECT_EQ(vro.features.intensity.range_compensation, frontend::RangeCompensation::none);
+  EXPECT_EQ(defaults.method.vro.features.intensity.range_compensation,
+            frontend::RangeCompensation::automatic);
   EXPECT_EQ(vro.retry_ratio, 0.0);
   EXPECT_FALSE(vro.guided_retry);
   EXPECT_EQ(vro.failure_motion, frontend::FailureMotion::zero);
