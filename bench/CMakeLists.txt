@@ -19,7 +19,7 @@ target_link_libraries(bench_sim PRIVATE ekfslam::sim benchmark::benchmark)
 ekfslam_set_warnings(bench_sim)
 
 add_executable(bench_estimators bench_estimators.cpp)
-target_link_libraries(bench_estimators PRIVATE ekfslam::pipeline ekfslam::sim ekfslam::io
+target_link_libraries(bench_estimators PRIVATE ekfslam::config ekfslam::pipeline ekfslam::sim ekfslam::io
   benchmark::benchmark)
 target_compile_definitions(bench_estimators PRIVATE EKFSLAM_DEFAULT_DATA_DIR="${EKFSLAM_DATA_DIR}")
 ekfslam_set_warnings(bench_estimators)

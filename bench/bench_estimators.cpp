@@ -12,12 +12,16 @@
 // Issue 8 targets for ekf-fr on one core: ≥ 100 frames/s at 176×144 with SIFT, ≥ 15 at
 // 640×480 with SIFT and ≥ 30 with ORB.
 //
-// Run with `make bench` (Release build).
+// Run with `make bench` (Release build). `bench_estimators --config=FILE` times the
+// configuration of an `ekfslam run --config FILE` instead of the defaults (its method
+// section; the feature type stays the benchmark's).
 
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core/utility.hpp>
 
+#include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -26,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include "ekfslam/config/config.hpp"
 #include "ekfslam/core/process_memory.hpp"
 #include "ekfslam/io/dataset.hpp"
 #include "ekfslam/pipeline/run_sequence.hpp"
@@ -37,6 +42,12 @@ namespace {
 using namespace ekfslam;
 
 constexpr std::size_t kFrames = 100;
+
+/// The method configuration every benchmark starts from (--config=FILE, or the defaults).
+pipeline::MethodConfig& base_config() {
+  static pipeline::MethodConfig config;
+  return config;
+}
 
 struct Stretch {
   std::vector<io::Frame> frames;
@@ -81,7 +92,7 @@ void BM_EstimatorStep(benchmark::State& state, const std::string& source, const 
     return;
   }
   cv::setNumThreads(1);
-  pipeline::MethodConfig config;
+  pipeline::MethodConfig config = base_config();
   config.vro.features.type = features;
   const std::vector<io::Frame>& frames = stretch->frames;
   std::unique_ptr<pipeline::Estimator> estimator;
@@ -129,10 +140,34 @@ void register_benchmarks() {
   }
 }
 
+/// Takes --config=FILE out of argv (Google Benchmark rejects flags it does not know).
+bool take_config_flag(int& argc, char** argv) {
+  const std::string flag = "--config=";
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind(flag, 0) != 0) {
+      argv[kept++] = argv[i];
+      continue;
+    }
+    try {
+      base_config() = config::load_config(arg.substr(flag.size())).method;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_estimators: %s\n", e.what());
+      return false;
+    }
+  }
+  argc = kept;
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   core::retain_freed_memory();  // as the ekfslam app does
+  if (!take_config_flag(argc, argv)) {
+    return 2;
+  }
   register_benchmarks();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
