@@ -34,6 +34,7 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_EQ(vro.features.intensity.range_compensation, frontend::RangeCompensation::none);
   EXPECT_EQ(defaults.method.vro.features.intensity.range_compensation,
             frontend::RangeCompensation::automatic);
+  EXPECT_EQ(vro.features.max_keypoints_per_kilopixel, 0.0);  // (off by default too)
   EXPECT_EQ(vro.retry_ratio, 0.0);
   EXPECT_FALSE(vro.guided_retry);
   EXPECT_EQ(vro.failure_motion, frontend::FailureMotion::zero);

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -143,6 +146,9 @@ TEST(FeatureExtractor, InvalidConfigurationNamesTheField) {
   c = {};
   c.max_features = -1;
   EXPECT_NE(config_error(c).find("max_features"), std::string::npos);
+  c = {};
+  c.max_keypoints_per_kilopixel = -1.0;
+  EXPECT_NE(config_error(c).find("max_keypoints_per_kilopixel"), std::string::npos);
   c = {};
   c.sift_octave_layers = 0;
   EXPECT_NE(config_error(c).find("sift_octave_layers"), std::string::npos);
@@ -496,6 +502,81 @@ TEST(FeatureExtractorAdaptive, AFrameWithTooFewKeypointsIsDetectedAgainMoreSensi
   for (std::size_t i = 0; i < enough.keypoints.size(); ++i) {
     EXPECT_EQ(enough.keypoints[i].pixel, one_pass.keypoints[i].pixel);
   }
+}
+
+}  // namespace
+}  // namespace ekfslam::frontend
+
+namespace ekfslam::frontend {
+namespace {
+
+TEST(SiftKeypointBudget, FollowsTheDetectedAreaAndMaxFeatures) {
+  FeatureConfig c;
+  EXPECT_EQ(sift_keypoint_budget(c, 176.0 * 144.0), 0);  // the default: no budget
+  c.max_keypoints_per_kilopixel = 6.0;
+  EXPECT_EQ(sift_keypoint_budget(c, 176.0 * 144.0), 152);
+  EXPECT_EQ(sift_keypoint_budget(c, 320.0 * 240.0), 460);
+  EXPECT_EQ(sift_keypoint_budget(c, 10.0), 1);  // never 0, which would mean "all"
+  c.max_features = 100;
+  EXPECT_EQ(sift_keypoint_budget(c, 176.0 * 144.0), 100);  // the smaller of the two
+  EXPECT_EQ(sift_keypoint_budget(c, 100.0 * 100.0), 60);
+  c.max_keypoints_per_kilopixel = 0.0;
+  EXPECT_EQ(sift_keypoint_budget(c, 176.0 * 144.0), 100);
+  c.max_features = 0;
+  EXPECT_EQ(sift_keypoint_budget(c, 176.0 * 144.0), 0);  // no limit
+}
+
+TEST(FeatureExtractorBudget, ATexturedFrameKeepsItsStrongestKeypointsWithinTheBudget) {
+  const io::Frame frame = test::plane_frame(test::blob_texture(kSeed));
+  FeatureConfig unlimited;
+  unlimited.max_keypoints_per_kilopixel = 0.0;
+  const FrameFeatures all = FeatureExtractor(unlimited).extract(frame);
+
+  // A budget of half the keypoints the frame has.
+  const double pixels = static_cast<double>(frame.intensity.total());
+  FeatureConfig budgeted;
+  budgeted.max_keypoints_per_kilopixel =
+      0.5 * static_cast<double>(all.keypoints.size()) * 1000.0 / pixels;
+  const int budget = sift_keypoint_budget(budgeted, pixels);
+  ASSERT_GT(budget, 50);
+  const FrameFeatures kept = FeatureExtractor(budgeted).extract(frame);
+  EXPECT_LE(kept.detected, static_cast<std::size_t>(budget));
+  EXPECT_GE(kept.detected, static_cast<std::size_t>(budget) * 9 / 10);
+  EXPECT_EQ(kept.descriptors.size(), kept.keypoints.size());
+
+  // They are the strongest of the unlimited detection, at the same pixels.
+  std::vector<float> responses;
+  for (const Keypoint& kp : all.keypoints) {
+    responses.push_back(kp.response);
+  }
+  std::sort(responses.begin(), responses.end(), std::greater<>());
+  const float weakest_allowed = responses[static_cast<std::size_t>(budget) - 1];
+  for (const Keypoint& kp : kept.keypoints) {
+    EXPECT_GE(kp.response, weakest_allowed);
+    const bool found = std::any_of(all.keypoints.begin(), all.keypoints.end(),
+                                   [&](const Keypoint& a) { return a.pixel == kp.pixel; });
+    EXPECT_TRUE(found) << kp.pixel.transpose();
+  }
+}
+
+TEST(FeatureExtractorBudget, CountsTheUsablePixelsOnly) {
+  // OpenCV's SIFT keeps its strongest keypoints before it applies the mask: with half of the
+  // frame unusable, the budget must still buy usable keypoints, not half of them.
+  io::Frame frame = test::plane_frame(test::blob_texture(kSeed));
+  frame.confidence = cv::Mat(frame.intensity.size(), CV_32FC1, cv::Scalar(6.0));
+  frame.confidence.rowRange(0, frame.intensity.rows / 2).setTo(cv::Scalar(1.0));  // < 0.5 · max
+  FeatureConfig unlimited;
+  const FrameFeatures all = FeatureExtractor(unlimited).extract(frame);
+
+  FeatureConfig budgeted;
+  budgeted.max_features = static_cast<int>(all.keypoints.size() / 2);
+  ASSERT_GT(budgeted.max_features, 50);
+  const FrameFeatures kept = FeatureExtractor(budgeted).extract(frame);
+  EXPECT_LE(kept.keypoints.size(), all.keypoints.size());
+  // Measured: 110 usable keypoints for a budget of 121 (57 when OpenCV is given the budget).
+  EXPECT_GE(kept.keypoints.size(), static_cast<std::size_t>(budgeted.max_features) * 8 / 10);
+  EXPECT_LE(kept.keypoints.size(), static_cast<std::size_t>(budgeted.max_features) * 12 / 10);
+  EXPECT_EQ(kept.dropped_low_confidence, 0u);  // the mask kept the detector off them
 }
 
 }  // namespace

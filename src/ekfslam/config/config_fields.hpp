@@ -108,6 +108,7 @@ void visit_fields(Visitor& v, Config& c) {
              ChoiceNames<frontend::FeatureType>{{"sift", frontend::FeatureType::sift},
                                                 {"orb", frontend::FeatureType::orb}});
     v.integer("max_features", f.max_features, 0, 100000);
+    v.number("max_keypoints_per_kilopixel", f.max_keypoints_per_kilopixel, 0.0, 1000.0);
     v.number("min_confidence_ratio", f.min_confidence_ratio, 0.0, 1.0);
     v.number("sift_contrast_threshold", f.sift_contrast_threshold, 0.0, 1.0);
     v.number("sift_edge_threshold", f.sift_edge_threshold, 1e-6, 1000.0);

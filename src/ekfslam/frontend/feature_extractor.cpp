@@ -43,6 +43,10 @@ void validate(const IntensityMapping& m) {
 void validate(const FeatureConfig& c) {
   require_config(c.max_features >= 0, "FeatureConfig.max_features", ">= 0 (0 = detector default)",
                  c.max_features);
+  require_config(
+      std::isfinite(c.max_keypoints_per_kilopixel) && c.max_keypoints_per_kilopixel >= 0.0,
+      "FeatureConfig.max_keypoints_per_kilopixel", "finite and >= 0 (0 = no budget)",
+      c.max_keypoints_per_kilopixel);
   require_config(std::isfinite(c.min_confidence_ratio) && c.min_confidence_ratio >= 0.0 &&
                      c.min_confidence_ratio <= 1.0,
                  "FeatureConfig.min_confidence_ratio", "in [0, 1]", c.min_confidence_ratio);
@@ -171,9 +175,39 @@ cv::Mat to_detector_image(const io::Frame& frame, const IntensityMapping& mappin
   return detector_image(frame, mapping).image;
 }
 
+int sift_keypoint_budget(const FeatureConfig& config, double pixels) {
+  if (config.max_keypoints_per_kilopixel <= 0.0) {
+    return config.max_features;
+  }
+  const double budget =
+      std::max(1.0, std::floor(config.max_keypoints_per_kilopixel * pixels / 1000.0));
+  const int density = budget >= static_cast<double>(std::numeric_limits<int>::max())
+                          ? std::numeric_limits<int>::max()
+                          : static_cast<int>(budget);
+  return config.max_features > 0 ? std::min(config.max_features, density) : density;
+}
+
+namespace {
+
+/// OpenCV's SIFT keeps its strongest nfeatures of the whole image and only then drops those
+/// outside the mask: ask for the budget divided by the mask's usable fraction, so that about
+/// `budget` usable keypoints are described.
+int sift_retained_keypoints(int budget, const cv::Mat& mask) {
+  if (budget <= 0 || mask.empty()) {
+    return budget;
+  }
+  const double usable =
+      static_cast<double>(cv::countNonZero(mask)) / static_cast<double>(mask.total());
+  const double wanted = std::ceil(static_cast<double>(budget) / std::max(usable, 1e-6));
+  return wanted >= static_cast<double>(std::numeric_limits<int>::max())
+             ? std::numeric_limits<int>::max()
+             : static_cast<int>(wanted);
+}
+
+}  // namespace
+
 struct FeatureExtractor::Detector {
-  cv::Ptr<cv::Feature2D> feature2d;
-  cv::Ptr<cv::Feature2D> sensitive;  ///< SIFT at the divided contrast (adaptive passes)
+  cv::Ptr<cv::Feature2D> orb;
   DescriptorKind kind = DescriptorKind::float_l2;
   std::size_t dimension = 0;
   int descriptor_type = CV_32F;
@@ -183,20 +217,11 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config)
     : config_(config), detector_(std::make_unique<Detector>()) {
   validate(config_);
   if (config_.type == FeatureType::sift) {
-    detector_->feature2d =
-        cv::SIFT::create(config_.max_features, config_.sift_octave_layers,
-                         config_.sift_contrast_threshold, config_.sift_edge_threshold);
-    if (config_.min_keypoints > 0) {
-      detector_->sensitive =
-          cv::SIFT::create(config_.max_features, config_.sift_octave_layers,
-                           config_.sift_contrast_threshold / config_.adaptive_contrast_divisor,
-                           config_.sift_edge_threshold);
-    }
     detector_->kind = DescriptorKind::float_l2;
     detector_->dimension = kSiftDimension;
     detector_->descriptor_type = CV_32F;
   } else {
-    detector_->feature2d =
+    detector_->orb =
         cv::ORB::create(config_.max_features > 0 ? config_.max_features : kOrbDefaultFeatures);
     detector_->kind = DescriptorKind::binary_hamming;
     detector_->dimension = kOrbDimension;
@@ -220,17 +245,17 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) {
   const int max_width = config_.detection_max_width;
   const double scale =
       max_width > 0 && image.cols > max_width ? static_cast<double>(max_width) / image.cols : 1.0;
-  FrameFeatures out = extract_pass(frame, image, mask, threshold, scale, *detector_->feature2d);
+  FrameFeatures out = extract_pass(frame, image, mask, threshold, scale, false);
   out.detection_passes = 1;
 
   // Adaptive detection (FeatureConfig::min_keypoints): more sensitive passes while too few
   // keypoints are usable; the pass with the most is kept.
   const auto wanted = static_cast<std::size_t>(config_.min_keypoints);
-  const auto try_pass = [&](double pass_scale, cv::Feature2D& detector) {
+  const auto try_pass = [&](double pass_scale, bool sensitive) {
     if (out.keypoints.size() >= wanted) {
       return;
     }
-    FrameFeatures more = extract_pass(frame, image, mask, threshold, pass_scale, detector);
+    FrameFeatures more = extract_pass(frame, image, mask, threshold, pass_scale, sensitive);
     more.detection_passes = out.detection_passes + 1;
     if (more.keypoints.size() > out.keypoints.size()) {
       out = std::move(more);
@@ -239,10 +264,10 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) {
     }
   };
   if (scale < 1.0) {
-    try_pass(1.0, *detector_->feature2d);
+    try_pass(1.0, false);
   }
-  if (detector_->sensitive) {
-    try_pass(1.0, *detector_->sensitive);
+  if (config_.type == FeatureType::sift) {
+    try_pass(1.0, true);  // the contrast threshold / adaptive_contrast_divisor
   }
   out.camera = frame.camera;
   out.range_compensated = detected.range_compensated;
@@ -252,8 +277,18 @@ FrameFeatures FeatureExtractor::extract(const io::Frame& frame) {
 
 FrameFeatures FeatureExtractor::extract_pass(const io::Frame& frame, const cv::Mat& image,
                                              const cv::Mat& mask, float threshold, double scale,
-                                             cv::Feature2D& detector) const {
+                                             bool sensitive) const {
   FrameFeatures out;
+  cv::Ptr<cv::Feature2D> detector = detector_->orb;
+  if (config_.type == FeatureType::sift) {
+    const double detected_pixels = static_cast<double>(image.total()) * scale * scale;
+    detector = cv::SIFT::create(
+        sift_retained_keypoints(sift_keypoint_budget(config_, detected_pixels), mask),
+        config_.sift_octave_layers,
+        sensitive ? config_.sift_contrast_threshold / config_.adaptive_contrast_divisor
+                  : config_.sift_contrast_threshold,
+        config_.sift_edge_threshold);
+  }
   out.descriptors = Descriptors(detector_->kind, detector_->dimension);
   const bool has_confidence = !frame.confidence.empty();
   std::vector<cv::KeyPoint> cv_keypoints;
@@ -264,14 +299,14 @@ FrameFeatures FeatureExtractor::extract_pass(const io::Frame& frame, const cv::M
     if (!mask.empty()) {
       cv::resize(mask, small_mask, small.size(), 0.0, 0.0, cv::INTER_NEAREST);
     }
-    detector.detectAndCompute(small, small_mask, cv_keypoints, cv_descriptors);
+    detector->detectAndCompute(small, small_mask, cv_keypoints, cv_descriptors);
     for (cv::KeyPoint& kp : cv_keypoints) {  // pixel centres: (x + 0.5) / scale − 0.5
       kp.pt.x = static_cast<float>((kp.pt.x + 0.5) / scale - 0.5);
       kp.pt.y = static_cast<float>((kp.pt.y + 0.5) / scale - 0.5);
       kp.size = static_cast<float>(kp.size / scale);
     }
   } else {
-    detector.detectAndCompute(image, mask, cv_keypoints, cv_descriptors);
+    detector->detectAndCompute(image, mask, cv_keypoints, cv_descriptors);
   }
   out.detected = cv_keypoints.size();
   if (cv_keypoints.empty() || cv_descriptors.empty()) {

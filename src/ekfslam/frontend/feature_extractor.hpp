@@ -36,7 +36,14 @@ struct IntensityMapping {
 
 struct FeatureConfig {
   FeatureType type = FeatureType::sift;
-  int max_features = 0;                   ///< 0 = detector default (unlimited for SIFT, 500 ORB)
+  int max_features = 0;  ///< 0 = detector default (unlimited for SIFT, 500 ORB)
+  /// [extension] SIFT's keypoint budget per 1000 pixels of the image a pass detects on: a
+  /// pass describes about this many (its strongest; with max_features, the smaller of the
+  /// two), so a frame's cost stays bounded per pixel. 6 = 152 at 176×144, 460 on the
+  /// 320×240 detection of a VGA image. 0 = no budget (the default and the paper): a budget
+  /// of 6 brings the 176×144 step back above 100 frames/s on raw ToF amplitudes and gains
+  /// on Table I, but loses at low frame rates (docs/method.md, "The keypoint budget").
+  double max_keypoints_per_kilopixel = 0.0;
   double min_confidence_ratio = 0.5;      ///< drop keypoints below this · max confidence (§2.2)
   double sift_contrast_threshold = 0.04;  ///< OpenCV's default
   double sift_edge_threshold = 10.0;      ///< OpenCV's default
@@ -73,6 +80,13 @@ struct FeatureConfig {
   /// Noise of a keypoint's 3-D point (its p_cam_covariance).
   camera::PointNoiseConfig point_noise;
 };
+
+/// How many keypoints SIFT may describe on a detector image of `pixels` pixels: the smaller
+/// of max_features and max_keypoints_per_kilopixel · pixels / 1000 (at least 1), each when
+/// set; 0 = no limit (OpenCV's convention). Counted among the usable pixels (the extractor
+/// asks OpenCV for the budget divided by the mask's usable fraction, since OpenCV keeps its
+/// strongest before it applies the mask).
+[[nodiscard]] int sift_keypoint_budget(const FeatureConfig& config, double pixels);
 
 /// Maps a CV_8UC1 or CV_16UC1 intensity image to CV_8UC1 for the detector (see
 /// IntensityMapping; its range_compensation needs the frame's range, so this overload ignores
@@ -121,8 +135,7 @@ class FeatureExtractor {
   /// One detector run on the (possibly downscaled) detector image, filtered and
   /// back-projected.
   FrameFeatures extract_pass(const io::Frame& frame, const cv::Mat& image, const cv::Mat& mask,
-                             float confidence_threshold, double scale,
-                             cv::Feature2D& detector) const;
+                             float confidence_threshold, double scale, bool sensitive) const;
   FeatureConfig config_;
   std::unique_ptr<Detector> detector_;
   FalloffVote falloff_vote_;
