@@ -504,12 +504,6 @@ TEST(FeatureExtractorAdaptive, AFrameWithTooFewKeypointsIsDetectedAgainMoreSensi
   }
 }
 
-}  // namespace
-}  // namespace ekfslam::frontend
-
-namespace ekfslam::frontend {
-namespace {
-
 TEST(SiftKeypointBudget, FollowsTheDetectedAreaAndMaxFeatures) {
   FeatureConfig c;
   EXPECT_EQ(sift_keypoint_budget(c, 176.0 * 144.0), 0);  // the default: no budget

@@ -175,19 +175,14 @@ cv::Mat to_detector_image(const io::Frame& frame, const IntensityMapping& mappin
   return detector_image(frame, mapping).image;
 }
 
-int sift_keypoint_budget(const FeatureConfig& config, double pixels) {
-  if (config.max_keypoints_per_kilopixel <= 0.0) {
-    return config.max_features;
-  }
-  const double budget =
-      std::max(1.0, std::floor(config.max_keypoints_per_kilopixel * pixels / 1000.0));
-  const int density = budget >= static_cast<double>(std::numeric_limits<int>::max())
-                          ? std::numeric_limits<int>::max()
-                          : static_cast<int>(budget);
-  return config.max_features > 0 ? std::min(config.max_features, density) : density;
-}
-
 namespace {
+
+/// A non-negative count held in a double, as an int (saturating at the largest int).
+int count_to_int(double count) {
+  return count >= static_cast<double>(std::numeric_limits<int>::max())
+             ? std::numeric_limits<int>::max()
+             : static_cast<int>(count);
+}
 
 /// OpenCV's SIFT keeps its strongest nfeatures of the whole image and only then drops those
 /// outside the mask: ask for the budget divided by the mask's usable fraction, so that about
@@ -198,13 +193,19 @@ int sift_retained_keypoints(int budget, const cv::Mat& mask) {
   }
   const double usable =
       static_cast<double>(cv::countNonZero(mask)) / static_cast<double>(mask.total());
-  const double wanted = std::ceil(static_cast<double>(budget) / std::max(usable, 1e-6));
-  return wanted >= static_cast<double>(std::numeric_limits<int>::max())
-             ? std::numeric_limits<int>::max()
-             : static_cast<int>(wanted);
+  return count_to_int(std::ceil(static_cast<double>(budget) / std::max(usable, 1e-6)));
 }
 
 }  // namespace
+
+int sift_keypoint_budget(const FeatureConfig& config, double pixels) {
+  if (config.max_keypoints_per_kilopixel <= 0.0) {
+    return config.max_features;
+  }
+  const int density =
+      count_to_int(std::max(1.0, std::floor(config.max_keypoints_per_kilopixel * pixels / 1000.0)));
+  return config.max_features > 0 ? std::min(config.max_features, density) : density;
+}
 
 struct FeatureExtractor::Detector {
   cv::Ptr<cv::Feature2D> orb;
