@@ -118,6 +118,21 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
             0.2);
   EXPECT_NE(error_of("ekf:\n  landmark_drift_px: -1\n").find("ekf.landmark_drift_px"),
             std::string::npos);
+  const pipeline::EkfSlamConfig drift =
+      parse_config(
+          "ekf:\n  estimate_landmark_drift: true\n  landmark_drift_window: 500\n"
+          "  landmark_drift_min_residuals: 100\n  landmark_drift_min_tracks: 20\n"
+          "  landmark_drift_max_px: 1.5\n",
+          "e.yaml")
+          .method.ekf;
+  EXPECT_TRUE(drift.keypoint_drift.enabled);
+  EXPECT_EQ(drift.keypoint_drift.window, 500u);
+  EXPECT_EQ(drift.keypoint_drift.min_residuals, 100u);
+  EXPECT_EQ(drift.keypoint_drift.min_tracks, 20u);
+  EXPECT_EQ(drift.keypoint_drift.max_sigma_px, 1.5);
+  EXPECT_NE(
+      error_of("ekf:\n  landmark_drift_min_tracks: 3\n").find("ekf.landmark_drift_min_tracks"),
+      std::string::npos);
   EXPECT_NE(error_of("ekf:\n  range_gate_probability: 1.5\n").find("ekf.range_gate_probability"),
             std::string::npos);
 }

@@ -3,7 +3,8 @@ ekfslam_add_test(test_frontend_geometry
   DEPS ekfslam::frontend)
 ekfslam_add_test(test_frontend_features
   SOURCES test_descriptors.cpp test_feature_extractor.cpp test_descriptor_matching.cpp
-          test_depth_edge.cpp test_keypoint_noise.cpp test_range_noise.cpp test_range_sampling.cpp
+          test_depth_edge.cpp test_keypoint_noise.cpp test_keypoint_drift.cpp test_range_noise.cpp
+          test_range_sampling.cpp
           test_range_compensation.cpp
           test_guided_matching.cpp
   DEPS ekfslam::frontend)

@@ -2,7 +2,8 @@
 // docs/method.md): on the feature-level simulation, whose keypoints carry a known σ, the
 // filter's R converges to it; with the estimate off it stays the configured σ. The same for the
 // range noise's scale over the point-noise model (frontend/range_noise.hpp), 1 where the
-// simulation draws the model's noise.
+// simulation draws the model's noise. And the keypoints' drift along a track
+// (frontend/keypoint_drift.hpp), none in the simulation, whose observations are independent.
 
 #include <gtest/gtest.h>
 
@@ -66,6 +67,27 @@ TEST(EkfMeasuredRangeNoise, IsOneWhereTheKeypointsCarryTheModelsNoise) {
   EXPECT_GT(scale, 0.9);
   EXPECT_LT(scale, 1.1);
   EXPECT_EQ(range_scale_after_run(false), 1.0);
+}
+
+/// The drift σ_d and R's σ after 40 steps of the feature scene (pixel σ 0.3, no drift),
+/// starting from a configured σ_d of 0.5 px.
+FilterDiagnostics drift_after_run(bool estimate) {
+  sim::FeatureSceneConfig scene_config;
+  scene_config.noise.pixel_sigma_px = 0.3;
+  EkfSlamConfig config;
+  config.landmark_drift_px = 0.5;
+  config.keypoint_drift.enabled = estimate;
+  return after_run(scene_config, config, 29);
+}
+
+TEST(EkfMeasuredDrift, FindsNoneWhereTheObservationsAreIndependent) {
+  const FilterDiagnostics measured = drift_after_run(true);
+  EXPECT_LT(measured.landmark_drift_px, 0.1);
+  // R keeps the white part of the lag-1 residuals: the same σ as without drift.
+  EXPECT_GT(measured.pixel_sigma_px, 0.27);
+  EXPECT_LT(measured.pixel_sigma_px, 0.36);
+  const FilterDiagnostics configured = drift_after_run(false);
+  EXPECT_EQ(configured.landmark_drift_px, 0.5);
 }
 
 }  // namespace

@@ -201,6 +201,12 @@ void visit_fields(Visitor& v, Config& c) {
              ChoiceNames<pipeline::MapDescriptor>{{"first", pipeline::MapDescriptor::first},
                                                   {"latest", pipeline::MapDescriptor::latest}});
     v.number("landmark_drift_px", e.landmark_drift_px, 0.0, 100.0);
+    frontend::KeypointDriftConfig& d = e.keypoint_drift;
+    v.flag("estimate_landmark_drift", d.enabled);
+    v.integer("landmark_drift_window", d.window, std::size_t{1}, kMaxCount);
+    v.integer("landmark_drift_min_residuals", d.min_residuals, std::size_t{1}, kMaxCount);
+    v.integer("landmark_drift_min_tracks", d.min_tracks, std::size_t{4}, kMaxCount);
+    v.number("landmark_drift_max_px", d.max_sigma_px, 1e-6, 100.0);
     v.integer("update_iterations", e.update.max_iterations, std::size_t{1}, std::size_t{100});
     v.number("update_step_tolerance", e.update.step_tolerance, 0.0, 1.0);
   });

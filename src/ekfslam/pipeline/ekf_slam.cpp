@@ -1,6 +1,7 @@
 #include "ekfslam/pipeline/ekf_slam.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "ekfslam/core/chi_square.hpp"
@@ -83,6 +84,7 @@ EkfSlamEstimator::EkfSlamEstimator(const frontend::VroConfig& vro, const EkfSlam
       monitor_(config.consistency),
       keypoint_noise_(config.keypoint_noise, config.update.pixel_sigma_px),
       range_noise_(config.range_noise),
+      keypoint_drift_(config.keypoint_drift, config.landmark_drift_px),
       rng_(seed),
       with_reset_(with_reset),
       T_world_cam0_(T_world_cam0) {
@@ -117,7 +119,9 @@ StepResult EkfSlamEstimator::run_step(double timestamp, const frontend::VroResul
     current_in_map_.assign(vro_.current_features().keypoints.size(), false);
   }
   measure_keypoint_noise(vro, camera);  // beyond the paper: R of this step (SPEC §4.B)
+  measure_keypoint_drift(vro, camera);  // beyond the paper: the map's drift (filter/landmark_drift)
   diag.pixel_sigma_px = config_.update.pixel_sigma_px;
+  diag.landmark_drift_px = config_.landmark_drift_px;
   measure_range_noise(vro);  // beyond the paper: the new landmarks' range σ (SPEC §6)
   diag.range_sigma_scale = range_noise_.scale();
   filter::IndividualCompatibilityResult icm;  // the step's last search (SPEC §4.B)
@@ -436,6 +440,26 @@ void EkfSlamEstimator::measure_keypoint_noise(const frontend::VroResult& vro,
   config_.update.pixel_sigma_px = keypoint_noise_.sigma_px();
 }
 
+void EkfSlamEstimator::measure_keypoint_drift(const frontend::VroResult& vro,
+                                              const camera::PinholeCamera& camera) {
+  if (!config_.keypoint_drift.enabled) {
+    return;
+  }
+  if (vro.ok()) {
+    keypoint_drift_.add(vro_.previous_features(), vro_.current_features(), vro.descriptor_matches,
+                        vro.T_prev_cur, camera);
+  }
+  config_.landmark_drift_px = keypoint_drift_.sigma_px();
+  if (config_.keypoint_noise.enabled) {
+    // The lag-1 residuals R's σ is measured from hold one step of drift as well
+    // (2σ_w² + σ_d²): the filter now models it apart, so R keeps the white part σ_w².
+    const double s = keypoint_noise_.sigma_px();
+    const double d = config_.landmark_drift_px;
+    config_.update.pixel_sigma_px =
+        std::sqrt(std::max(s * s - 0.5 * d * d, std::pow(config_.keypoint_noise.min_sigma_px, 2)));
+  }
+}
+
 void EkfSlamEstimator::measure_range_noise(const frontend::VroResult& vro) {
   if (config_.range_noise.enabled && vro.ok()) {
     range_noise_.add(frontend::ray_residuals_sq(vro_.previous_features(), vro_.current_features(),
@@ -555,6 +579,7 @@ std::vector<std::size_t> EkfSlamEstimator::reset_and_rerun(
   diag.failure_p_value = before.failure_p_value;
   diag.stable_nis = before.stable_nis;
   diag.pixel_sigma_px = before.pixel_sigma_px;
+  diag.landmark_drift_px = before.landmark_drift_px;
   diag.features_removed = before.features_removed + state_.feature_count();  // the old map
   diag.predict_match_ms = before.predict_match_ms;  // the first pass's time counts too
   diag.ransac_ms = before.ransac_ms;

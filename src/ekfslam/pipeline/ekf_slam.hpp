@@ -16,6 +16,7 @@
 #include "ekfslam/filter/filter_ransac.hpp"
 #include "ekfslam/filter/individual_compatibility.hpp"
 #include "ekfslam/filter/map_management.hpp"
+#include "ekfslam/frontend/keypoint_drift.hpp"
 #include "ekfslam/frontend/keypoint_noise.hpp"
 #include "ekfslam/frontend/range_noise.hpp"
 #include "ekfslam/frontend/visual_range_odometry.hpp"
@@ -99,6 +100,10 @@ struct EkfSlamConfig {
   /// prediction every feature random-walks by this many pixels seen from camera k−1. 0 keeps
   /// SPEC §1's fixed world points.
   double landmark_drift_px = 0.0;
+  /// [extension] σ_d measured online from VRO's three-frame tracks
+  /// (frontend/keypoint_drift.hpp; landmark_drift_px is its starting value); enabled false
+  /// keeps landmark_drift_px.
+  frontend::KeypointDriftConfig keypoint_drift;
   /// σ of the first pose (the reference frame: known up to these floors).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation = 1e-4;
@@ -206,6 +211,8 @@ class EkfSlamEstimator : public Estimator {
   // Beyond the paper: VRO's residuals into the keypoint-noise estimate, which sets R for
   // this step.
   void measure_keypoint_noise(const frontend::VroResult& vro, const camera::PinholeCamera& camera);
+  // Beyond the paper: the drift σ_d of this step (frontend/keypoint_drift.hpp).
+  void measure_keypoint_drift(const frontend::VroResult& vro, const camera::PinholeCamera& camera);
   // Beyond the paper: the range noise's scale of this step (frontend/range_noise.hpp).
   void measure_range_noise(const frontend::VroResult& vro);
   // A keypoint's point covariance with the measured range noise.
@@ -251,6 +258,7 @@ class EkfSlamEstimator : public Estimator {
   filter::ConsistencyMonitor monitor_;
   frontend::KeypointNoiseEstimator keypoint_noise_;  ///< sets config_.update.pixel_sigma_px
   frontend::RangeNoiseEstimator range_noise_;
+  frontend::KeypointDriftEstimator keypoint_drift_;  ///< sets config_.landmark_drift_px
   core::RandomSource rng_;
   bool with_reset_;
   core::Pose T_world_cam0_;

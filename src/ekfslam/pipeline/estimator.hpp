@@ -69,6 +69,9 @@ struct FilterDiagnostics {
   /// σ [px] of R at this step: the configured one, or the online estimate
   /// (frontend/keypoint_noise.hpp).
   double pixel_sigma_px = 0.0;
+  /// σ_d [px] of the map's drift at this step (ekf.landmark_drift_px, or the online estimate
+  /// of frontend/keypoint_drift.hpp).
+  double landmark_drift_px = 0.0;
   /// The factor on the point noise's σ along a new landmark's ray at this step: 1, or the
   /// online estimate (frontend/range_noise.hpp, ekf.estimate_range_sigma).
   double range_sigma_scale = 1.0;

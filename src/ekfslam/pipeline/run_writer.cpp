@@ -68,6 +68,7 @@ nlohmann::json step_to_json(std::size_t frame_index, const StepResult& step) {
     j["update"] = to_string(f.update);
     j["odometry_d2"] = f.odometry_d2;
     j["pixel_sigma_px"] = f.pixel_sigma_px;
+    j["landmark_drift_px"] = f.landmark_drift_px;
     j["range_sigma_scale"] = f.range_sigma_scale;
     j["odometry_inflation"] = f.odometry_inflation;
     if (f.range_updates > 0 || f.range_rejected > 0) {  // only with ekf.observe_range

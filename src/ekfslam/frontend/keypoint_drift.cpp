@@ -1,0 +1,174 @@
+#include "ekfslam/frontend/keypoint_drift.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "ekfslam/core/chi_square.hpp"
+#include "ekfslam/core/error.hpp"
+#include "ekfslam/frontend/anisotropic_fit.hpp"
+
+namespace ekfslam::frontend {
+
+void validate(const KeypointDriftConfig& c) {
+  require_config(c.window >= 1, "ekf.landmark_drift_window", ">= 1", static_cast<double>(c.window));
+  require_config(c.min_residuals >= 1 && c.min_residuals <= c.window,
+                 "ekf.landmark_drift_min_residuals", "in [1, ekf.landmark_drift_window]",
+                 static_cast<double>(c.min_residuals));
+  require_config(c.min_tracks >= 4, "ekf.landmark_drift_min_tracks", ">= 4",
+                 static_cast<double>(c.min_tracks));
+  require_config(c.max_sigma_px > 0.0, "ekf.landmark_drift_max_px", "> 0", c.max_sigma_px);
+}
+
+namespace {
+
+constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// |to − π(T_from_to⁻¹ p_from)|², or +∞ when the point does not project into `to`'s camera.
+double residual_sq(const Keypoint& from, const Keypoint& to, const core::Pose& T_from_to,
+                   const camera::PinholeCamera& camera) {
+  const std::optional<Vec2> predicted =
+      camera.project(core::inverse(T_from_to).transform(from.p_cam));
+  return predicted ? (to.pixel - *predicted).squaredNorm() : kInfinity;
+}
+
+/// T_from_to refitted on the pairs (from[i], to[i]) from `T_init`.
+std::optional<core::Pose> refit(const std::vector<const Keypoint*>& from,
+                                const std::vector<const Keypoint*>& to, const core::Pose& T_init) {
+  std::vector<Vec3> src, dst;
+  std::vector<Mat3> src_cov, dst_cov;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    dst.push_back(from[i]->p_cam);
+    dst_cov.push_back(from[i]->p_cam_covariance);
+    src.push_back(to[i]->p_cam);
+    src_cov.push_back(to[i]->p_cam_covariance);
+  }
+  return refine_rigid_transform(src, dst, src_cov, dst_cov, T_init);
+}
+
+double median_of(std::vector<double> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+bool same_keypoints(std::span<const Keypoint> x, std::span<const Keypoint> y) {
+  return std::equal(x.begin(), x.end(), y.begin(), y.end(),
+                    [](const Keypoint& p, const Keypoint& q) { return p.pixel == q.pixel; });
+}
+
+}  // namespace
+
+TrackResiduals three_frame_residuals(std::span<const Keypoint> a, std::span<const Keypoint> b,
+                                     std::span<const Keypoint> c, std::span<const Track> tracks,
+                                     const core::Pose& T_ab, const core::Pose& T_bc,
+                                     const camera::PinholeCamera& camera, std::size_t min_tracks) {
+  for (const Track& t : tracks) {
+    if (t.a >= a.size() || t.b >= b.size() || t.c >= c.size()) {
+      throw std::invalid_argument("three_frame_residuals: track index out of range");
+    }
+  }
+  TrackResiduals out;
+  if (tracks.size() < min_tracks) {
+    return out;
+  }
+  // The gate: both links' residuals under VRO's motions below χ²₂(0.9999) / χ²₂(0.5) times
+  // the step's median lag-1 residual.
+  std::vector<double> link_ab, link_bc;
+  for (const Track& t : tracks) {
+    link_ab.push_back(residual_sq(a[t.a], b[t.b], T_ab, camera));
+    link_bc.push_back(residual_sq(b[t.b], c[t.c], T_bc, camera));
+  }
+  std::vector<double> links = link_ab;
+  links.insert(links.end(), link_bc.begin(), link_bc.end());
+  const double gate = median_of(std::move(links)) * core::chi_square_quantile(0.9999, 2.0) /
+                      core::chi_square_quantile(0.5, 2.0);
+  std::vector<const Keypoint*> pa, pb, pc;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    if (std::isfinite(link_ab[i]) && std::isfinite(link_bc[i]) && link_ab[i] <= gate &&
+        link_bc[i] <= gate) {
+      pa.push_back(&a[tracks[i].a]);
+      pb.push_back(&b[tracks[i].b]);
+      pc.push_back(&c[tracks[i].c]);
+    }
+  }
+  const std::size_t n = pa.size();
+  if (n < min_tracks) {
+    return out;
+  }
+  const std::optional<core::Pose> ab = refit(pa, pb, T_ab);
+  const std::optional<core::Pose> bc = refit(pb, pc, T_bc);
+  const std::optional<core::Pose> ac = refit(pa, pc, core::compose(T_ab, T_bc));
+  if (!ab || !bc || !ac) {
+    return out;
+  }
+  // A fit of 6 parameters to 2n pixel coordinates absorbs 6 of their 2n degrees of freedom.
+  const double scale = 2.0 * static_cast<double>(n) / (2.0 * static_cast<double>(n) - 6.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    out.lag1.push_back(scale * residual_sq(*pa[i], *pb[i], *ab, camera));
+    out.lag1.push_back(scale * residual_sq(*pb[i], *pc[i], *bc, camera));
+    out.lag2.push_back(scale * residual_sq(*pa[i], *pc[i], *ac, camera));
+  }
+  return out;
+}
+
+namespace {
+
+const KeypointDriftConfig& validated(const KeypointDriftConfig& config) {
+  validate(config);
+  return config;
+}
+
+}  // namespace
+
+KeypointDriftEstimator::KeypointDriftEstimator(const KeypointDriftConfig& config,
+                                               double initial_sigma_px)
+    : config_(validated(config)),
+      sigma_px_(initial_sigma_px),
+      lag1_(2 * config_.window, 2.0),
+      lag2_(config_.window, 2.0) {
+  require_config(initial_sigma_px >= 0.0, "ekf.landmark_drift_px", ">= 0", initial_sigma_px);
+}
+
+void KeypointDriftEstimator::add(const FrameFeatures& previous, const FrameFeatures& current,
+                                 std::span<const Match> matches, const core::Pose& T_prev_cur,
+                                 const camera::PinholeCamera& camera) {
+  if (!config_.enabled) {
+    return;
+  }
+  for (const Match& m : matches) {
+    if (m.current >= current.keypoints.size() || m.previous >= previous.keypoints.size()) {
+      throw std::invalid_argument("KeypointDriftEstimator::add: match index out of range");
+    }
+  }
+  if (has_pair_ && same_keypoints(b_, previous.keypoints)) {
+    std::vector<Track> tracks;
+    for (const Match& m : matches) {
+      if (match_in_a_[m.previous] != kNone) {
+        tracks.push_back({match_in_a_[m.previous], m.previous, m.current});
+      }
+    }
+    const TrackResiduals r = three_frame_residuals(a_, b_, current.keypoints, tracks, T_ab_,
+                                                   T_prev_cur, camera, config_.min_tracks);
+    lag1_.add(r.lag1);
+    lag2_.add(r.lag2);
+    if (!r.lag2.empty() && lag2_.size() >= config_.min_residuals) {
+      v1_ = lag1_.variance();
+      v2_ = lag2_.variance();
+      sigma_px_ = std::min(std::sqrt(std::max(v2_ - v1_, 0.0)), config_.max_sigma_px);
+    }
+  }
+  a_ = previous.keypoints;
+  b_ = current.keypoints;
+  match_in_a_.assign(b_.size(), kNone);
+  for (const Match& m : matches) {
+    match_in_a_[m.current] = m.previous;
+  }
+  T_ab_ = T_prev_cur;
+  has_pair_ = true;
+}
+
+}  // namespace ekfslam::frontend
