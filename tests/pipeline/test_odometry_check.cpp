@@ -56,12 +56,17 @@ TEST(OdometryChain, DistanceIsTheMahalanobisDistanceOverBothCovariances) {
 /// A camera that stands still while every keypoint's pixel creeps by `drift_px` per frame
 /// to the right, its 3-D point unchanged: VRO (3-D to 3-D) measures no motion, the pixel
 /// observations of the map a slow yaw. Returns the final estimated yaw error [rad] and the
-/// number of resets with reason "odometry".
-std::pair<double, int> creeping_pixels(bool odometry_check, double drift_px) {
+/// number of resets with reason "odometry". `measure_drift`: the keypoints' drift measured
+/// online (frontend/keypoint_drift.hpp).
+std::pair<double, int> creeping_pixels(bool odometry_check, double drift_px,
+                                       bool measure_drift = false) {
   const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
   EkfSlamConfig config;
   config.odometry_check = odometry_check;
   config.consistency.min_tracked_steps = 10000;  // no NIS test: only the odometry check
+  // The creep is a drift along every track, which the measured drift discounts: without it,
+  // the map pulls as hard as it can.
+  config.keypoint_drift.enabled = measure_drift;
   EkfSlamEstimator ekf({}, config, scene.true_pose(0), 3, /*with_reset=*/true);
   core::RandomSource noise(21);
   int odometry_resets = 0;
@@ -88,6 +93,15 @@ TEST(EkfWithOdometryCheck, TheMapCannotPullThePoseAwayFromTheOdometry) {
   // Without the check the filter follows the pixels: 40 frames · 0.5 px / fx ≈ 0.09 rad.
   EXPECT_GT(unchecked_error, 0.04);
   EXPECT_LT(checked_error, 0.5 * unchecked_error);
+}
+
+TEST(EkfWithMeasuredDrift, TheMapPullsLessWhenItsKeypointsCreep) {
+  // The creep is 0.5 px per step along every track, and VRO's three-frame tracks measure it:
+  // the map's features random-walk by that much, so they pull the pose less.
+  const auto [fixed_error, fixed_resets] = creeping_pixels(false, 0.5);
+  const auto [measured_error, measured_resets] = creeping_pixels(false, 0.5, true);
+  EXPECT_EQ(measured_resets, 0);
+  EXPECT_LT(measured_error, 0.5 * fixed_error);
 }
 
 }  // namespace

@@ -36,4 +36,13 @@ inline void require_config(bool ok, std::string_view field, std::string_view rul
   }
 }
 
+/// `config` after validate(config) (found by argument-dependent lookup) has accepted it, for
+/// a constructor's member initializer list: the configuration is checked before any member is
+/// built from it.
+template <class Config>
+const Config& validated(const Config& config) {
+  validate(config);
+  return config;
+}
+
 }  // namespace ekfslam

@@ -115,15 +115,6 @@ TrackResiduals three_frame_residuals(std::span<const Keypoint> a, std::span<cons
   return out;
 }
 
-namespace {
-
-const KeypointDriftConfig& validated(const KeypointDriftConfig& config) {
-  validate(config);
-  return config;
-}
-
-}  // namespace
-
 KeypointDriftEstimator::KeypointDriftEstimator(const KeypointDriftConfig& config,
                                                double initial_sigma_px)
     : config_(validated(config)),

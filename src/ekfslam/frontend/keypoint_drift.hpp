@@ -1,6 +1,7 @@
 #pragma once
 // The keypoints' drift along a track, measured online from VRO's matches over three frames
-// (beyond the paper; docs/method.md, "The drift measured on the sequence").
+// (beyond the paper, off by default; docs/method.md, "The keypoints' drift", and
+// docs/consistency.md, "The drift measured on the sequence").
 //
 // The filter's drift model (filter/landmark_drift.hpp, ekf.landmark_drift_px) lets a keypoint
 // re-detected frame after frame random-walk by σ_d pixels per step, on top of its white
@@ -30,7 +31,7 @@
 namespace ekfslam::frontend {
 
 struct KeypointDriftConfig {
-  bool enabled = false;             ///< false: σ_d stays the configured one
+  bool enabled = true;              ///< false: σ_d stays the configured one (the paper: 0)
   std::size_t window = 2000;        ///< three-frame tracks the variances are taken over
   std::size_t min_residuals = 300;  ///< before this many tracks, the configured σ_d holds
   std::size_t min_tracks = 12;      ///< fewer tracks in a step: the step is not used

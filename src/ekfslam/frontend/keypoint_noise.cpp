@@ -38,15 +38,6 @@ std::vector<double> reprojection_residuals_sq(const FrameFeatures& previous,
   return out;
 }
 
-namespace {
-
-const KeypointNoiseConfig& validated(const KeypointNoiseConfig& config) {
-  validate(config);
-  return config;
-}
-
-}  // namespace
-
 KeypointNoiseEstimator::KeypointNoiseEstimator(const KeypointNoiseConfig& config,
                                                double initial_sigma_px)
     : config_(validated(config)), sigma_px_(initial_sigma_px), window_(config_.window, 2.0) {

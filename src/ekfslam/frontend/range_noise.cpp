@@ -8,14 +8,6 @@
 #include "ekfslam/core/quaternion.hpp"
 
 namespace ekfslam::frontend {
-namespace {
-
-const RangeNoiseConfig& validated(const RangeNoiseConfig& config) {
-  validate(config);
-  return config;
-}
-
-}  // namespace
 
 void validate(const RangeNoiseConfig& c) {
   require_config(c.window >= 1, "ekf.range_sigma_window", ">= 1", static_cast<double>(c.window));
