@@ -95,12 +95,17 @@ double estimate(double sigma_w, double sigma_d, double wrong, std::uint64_t seed
 
 TEST(KeypointDriftEstimator, RecoversTheSimulatedDriftWhateverTheWhiteNoise) {
   // σ_d² is a difference of two variances of about 2σ_w² each, known to a few per cent over
-  // the window: 0.2 px is resolved next to σ_w = 0.3 px, not next to 1 px.
-  EXPECT_LT(estimate(0.3, 0.0, 0.0, 3), 0.1);
+  // the window, and the estimate is its lower confidence bound: 0.2 px is resolved next to
+  // σ_w = 0.3 px; next to 1 px white noise reads as none, and 0.5 px as about half of it.
+  EXPECT_LT(estimate(0.3, 0.0, 0.0, 3), 0.05);
   EXPECT_NEAR(estimate(0.3, 0.2, 0.0, 5), 0.2, 0.05);
   EXPECT_NEAR(estimate(0.3, 0.5, 0.0, 5), 0.5, 0.1);
-  EXPECT_LT(estimate(1.0, 0.0, 0.0, 3), 0.3);
-  EXPECT_NEAR(estimate(1.0, 0.5, 0.0, 5), 0.5, 0.15);
+  for (const std::uint64_t seed : {3u, 4u, 6u}) {
+    EXPECT_EQ(estimate(1.0, 0.0, 0.0, seed), 0.0) << "seed " << seed;
+  }
+  const double half = estimate(1.0, 0.5, 0.0, 5);
+  EXPECT_GT(half, 0.2);
+  EXPECT_LT(half, 0.55);
 }
 
 TEST(KeypointDriftEstimator, TheMotionsAreRefittedOnTheTracks) {

@@ -26,6 +26,13 @@ namespace {
 
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// σ_d² is a difference of two variances of about 2σ_w² each, known to a few per cent over
+// the window: its lower confidence bound, v₂ − v₁ − 2 SE, is taken, so that white noise alone
+// (σ_w = 1 px: SE ≈ 0.07 px² over 2000 tracks) does not read as a drift of ~0.25 px. The SE
+// treats v₁ and v₂ as independent (they are positively correlated: conservative), each from
+// n residuals with var(v̂) ≈ 1.5 v² / n (the robust estimate's, above the mean's v² / n).
+constexpr double kVarianceOfEstimate = 1.5;
+constexpr double kLowerBoundSigmas = 2.0;
 
 /// |to − π(T_from_to⁻¹ p_from)|², or +∞ when the point does not project into `to`'s camera.
 double residual_sq(const Keypoint& from, const Keypoint& to, const core::Pose& T_from_to,
@@ -149,7 +156,11 @@ void KeypointDriftEstimator::add(const FrameFeatures& previous, const FrameFeatu
     if (!r.lag2.empty() && lag2_.size() >= config_.min_residuals) {
       v1_ = lag1_.variance();
       v2_ = lag2_.variance();
-      sigma_px_ = std::min(std::sqrt(std::max(v2_ - v1_, 0.0)), config_.max_sigma_px);
+      const double n = static_cast<double>(lag2_.size());
+      const double standard_error =
+          std::sqrt(kVarianceOfEstimate * (v1_ * v1_ / (2.0 * n) + v2_ * v2_ / n));
+      sigma_px_ = std::min(std::sqrt(std::max(v2_ - v1_ - kLowerBoundSigmas * standard_error, 0.0)),
+                           config_.max_sigma_px);
     }
   }
   a_ = previous.keypoints;

@@ -16,8 +16,10 @@
 // for the six parameters a fit to n tracks absorbs. A track is used when both its lag-1
 // residuals under VRO's motions are below χ²₂(0.9999) / χ²₂(0.5) times the step's median
 // (a wrong match in either link is then left out of all three). v₁ and v₂ are the robust
-// variances of the last `window` tracks (residual_window.hpp). The estimate depends on the
-// frames and VRO's motions only, never on the filter's map.
+// variances of the last `window` tracks (residual_window.hpp), and σ_d² is the difference's
+// lower confidence bound, v₂ − v₁ − 2 SE (see keypoint_drift.cpp), so that the noise of the
+// difference does not read as drift. The estimate depends on the frames and VRO's motions
+// only, never on the filter's map.
 
 #include <cstddef>
 #include <span>
