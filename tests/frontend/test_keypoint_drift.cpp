@@ -78,7 +78,9 @@ Sequence sequence(std::size_t n, std::size_t frames, double sigma_w, double sigm
 double estimate(double sigma_w, double sigma_d, double wrong, std::uint64_t seed,
                 double motion_error = 0.0) {
   const camera::PinholeCamera camera(test::scene_intrinsics());
-  KeypointDriftEstimator estimator({}, 0.0);
+  KeypointDriftConfig config;
+  config.enabled = true;
+  KeypointDriftEstimator estimator(config, 0.0);
   const Sequence s = sequence(150, 16, sigma_w, sigma_d, wrong, seed);
   core::RandomSource rng(seed + 1000);
   for (std::size_t k = 1; k < s.frames.size(); ++k) {
@@ -123,6 +125,7 @@ TEST(KeypointDriftEstimator, WrongMatchesAreGatedOut) {
 TEST(KeypointDriftEstimator, BreaksTheChainWhenTheReferenceChanges) {
   const camera::PinholeCamera camera(test::scene_intrinsics());
   KeypointDriftConfig config;
+  config.enabled = true;
   config.min_residuals = 10;
   KeypointDriftEstimator estimator(config, 0.4);
   const Sequence s = sequence(50, 4, 0.3, 0.0, 0.0, 1);
@@ -137,9 +140,7 @@ TEST(KeypointDriftEstimator, BreaksTheChainWhenTheReferenceChanges) {
 
 TEST(KeypointDriftEstimator, DisabledKeepsTheConfiguredDrift) {
   const camera::PinholeCamera camera(test::scene_intrinsics());
-  KeypointDriftConfig config;
-  config.enabled = false;
-  KeypointDriftEstimator estimator(config, 0.2);
+  KeypointDriftEstimator estimator({}, 0.2);  // off by default
   const Sequence s = sequence(50, 5, 0.3, 1.0, 0.0, 1);
   for (std::size_t k = 1; k < s.frames.size(); ++k) {
     estimator.add(s.frames[k - 1], s.frames[k], s.matches, s.T_prev_cur[k - 1], camera);

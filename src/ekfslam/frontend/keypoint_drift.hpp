@@ -33,7 +33,7 @@
 namespace ekfslam::frontend {
 
 struct KeypointDriftConfig {
-  bool enabled = true;              ///< false: σ_d stays the configured one (the paper: 0)
+  bool enabled = false;             ///< false: σ_d stays the configured one (the paper: 0)
   std::size_t window = 2000;        ///< three-frame tracks the variances are taken over
   std::size_t min_residuals = 300;  ///< before this many tracks, the configured σ_d holds
   std::size_t min_tracks = 12;      ///< fewer tracks in a step: the step is not used
