@@ -34,11 +34,10 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kVarianceOfEstimate = 1.5;
 constexpr double kLowerBoundSigmas = 2.0;
 
-/// |to − π(T_from_to⁻¹ p_from)|², or +∞ when the point does not project into `to`'s camera.
-double residual_sq(const Keypoint& from, const Keypoint& to, const core::Pose& T_from_to,
+/// |to − π(T_to_from p_from)|², or +∞ when the point does not project into `to`'s camera.
+double residual_sq(const Keypoint& from, const Keypoint& to, const core::Pose& T_to_from,
                    const camera::PinholeCamera& camera) {
-  const std::optional<Vec2> predicted =
-      camera.project(core::inverse(T_from_to).transform(from.p_cam));
+  const std::optional<Vec2> predicted = camera.project(T_to_from.transform(from.p_cam));
   return predicted ? (to.pixel - *predicted).squaredNorm() : kInfinity;
 }
 
@@ -84,10 +83,12 @@ TrackResiduals three_frame_residuals(std::span<const Keypoint> a, std::span<cons
   }
   // The gate: both links' residuals under VRO's motions below χ²₂(0.9999) / χ²₂(0.5) times
   // the step's median lag-1 residual.
+  const core::Pose T_ba = core::inverse(T_ab);
+  const core::Pose T_cb = core::inverse(T_bc);
   std::vector<double> link_ab, link_bc;
   for (const Track& t : tracks) {
-    link_ab.push_back(residual_sq(a[t.a], b[t.b], T_ab, camera));
-    link_bc.push_back(residual_sq(b[t.b], c[t.c], T_bc, camera));
+    link_ab.push_back(residual_sq(a[t.a], b[t.b], T_ba, camera));
+    link_bc.push_back(residual_sq(b[t.b], c[t.c], T_cb, camera));
   }
   std::vector<double> links = link_ab;
   links.insert(links.end(), link_bc.begin(), link_bc.end());
@@ -114,10 +115,13 @@ TrackResiduals three_frame_residuals(std::span<const Keypoint> a, std::span<cons
   }
   // A fit of 6 parameters to 2n pixel coordinates absorbs 6 of their 2n degrees of freedom.
   const double scale = 2.0 * static_cast<double>(n) / (2.0 * static_cast<double>(n) - 6.0);
+  const core::Pose T_ba_fit = core::inverse(*ab);
+  const core::Pose T_cb_fit = core::inverse(*bc);
+  const core::Pose T_ca_fit = core::inverse(*ac);
   for (std::size_t i = 0; i < n; ++i) {
-    out.lag1.push_back(scale * residual_sq(*pa[i], *pb[i], *ab, camera));
-    out.lag1.push_back(scale * residual_sq(*pb[i], *pc[i], *bc, camera));
-    out.lag2.push_back(scale * residual_sq(*pa[i], *pc[i], *ac, camera));
+    out.lag1.push_back(scale * residual_sq(*pa[i], *pb[i], T_ba_fit, camera));
+    out.lag1.push_back(scale * residual_sq(*pb[i], *pc[i], T_cb_fit, camera));
+    out.lag2.push_back(scale * residual_sq(*pa[i], *pc[i], T_ca_fit, camera));
   }
   return out;
 }
@@ -154,12 +158,12 @@ void KeypointDriftEstimator::add(const FrameFeatures& previous, const FrameFeatu
     lag1_.add(r.lag1);
     lag2_.add(r.lag2);
     if (!r.lag2.empty() && lag2_.size() >= config_.min_residuals) {
-      v1_ = lag1_.variance();
-      v2_ = lag2_.variance();
+      const double v1 = lag1_.variance();
+      const double v2 = lag2_.variance();
       const double n = static_cast<double>(lag2_.size());
       const double standard_error =
-          std::sqrt(kVarianceOfEstimate * (v1_ * v1_ / (2.0 * n) + v2_ * v2_ / n));
-      sigma_px_ = std::min(std::sqrt(std::max(v2_ - v1_ - kLowerBoundSigmas * standard_error, 0.0)),
+          std::sqrt(kVarianceOfEstimate * (v1 * v1 / (2.0 * n) + v2 * v2 / n));
+      sigma_px_ = std::min(std::sqrt(std::max(v2 - v1 - kLowerBoundSigmas * standard_error, 0.0)),
                            config_.max_sigma_px);
     }
   }

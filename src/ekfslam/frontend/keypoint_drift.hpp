@@ -83,15 +83,10 @@ class KeypointDriftEstimator {
   double sigma_px() const { return sigma_px_; }
   /// Tracks in the window.
   std::size_t tracks() const { return lag2_.size(); }
-  /// The robust per-axis variances [px²] at lag 1 and lag 2 (0 before any track).
-  double lag1_variance() const { return v1_; }
-  double lag2_variance() const { return v2_; }
 
  private:
   KeypointDriftConfig config_;
   double sigma_px_;
-  double v1_ = 0.0;
-  double v2_ = 0.0;
   ResidualWindow lag1_;  ///< two residuals per track, so twice the window
   ResidualWindow lag2_;
   // The last step: frames k−2 (a) and k−1 (b), b's keypoint → its match in a, and T_ab.

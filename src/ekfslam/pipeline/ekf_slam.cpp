@@ -451,12 +451,12 @@ void EkfSlamEstimator::measure_keypoint_drift(const frontend::VroResult& vro,
   }
   config_.landmark_drift_px = keypoint_drift_.sigma_px();
   if (config_.keypoint_noise.enabled) {
-    // The lag-1 residuals R's σ is measured from hold one step of drift as well
-    // (2σ_w² + σ_d²): the filter now models it apart, so R keeps the white part σ_w².
+    // R's σ is measured from lag-1 residuals, which hold one step of drift as well
+    // (2σ_w² + σ_d²). The filter models the drift apart, so R keeps the white part σ_w².
     const double s = keypoint_noise_.sigma_px();
     const double d = config_.landmark_drift_px;
-    config_.update.pixel_sigma_px =
-        std::sqrt(std::max(s * s - 0.5 * d * d, std::pow(config_.keypoint_noise.min_sigma_px, 2)));
+    const double floor = config_.keypoint_noise.min_sigma_px;
+    config_.update.pixel_sigma_px = std::sqrt(std::max(s * s - 0.5 * d * d, floor * floor));
   }
 }
 
