@@ -35,9 +35,10 @@ test: test-deps build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
 # Every test under AddressSanitizer + UndefinedBehaviorSanitizer, in its own build folder:
-# -O1 with assertions on (Eigen's bounds checks included), without the benchmarks.
+# -O1 with assertions on (Eigen's bounds checks included), without the benchmarks; -g1 (line
+# tables: the reports keep file:line) because full -g made the folder several GB and CI's disk ran out.
 test-asan: deps
-	@cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+	@cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
 	  -DEKFSLAM_SANITIZE=ON -DEKFSLAM_BUILD_BENCH=OFF --log-level=WARNING $(CMAKE_FLAGS)
 	@cmake --build $(ASAN_BUILD_DIR) -j$(JOBS)
 	@cd $(ASAN_BUILD_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS)
