@@ -122,10 +122,11 @@ TEST(Config, ReadsTheFiltersOptionsBeyondThePaper) {
       parse_config(
           "ekf:\n  estimate_landmark_drift: true\n  landmark_drift_window: 500\n"
           "  landmark_drift_min_residuals: 100\n  landmark_drift_min_tracks: 20\n"
-          "  landmark_drift_max_px: 1.5\n",
+          "  landmark_drift_max_px: 1.5\n  landmark_drift_remove_shared: true\n",
           "e.yaml")
           .method.ekf;
   EXPECT_TRUE(drift.keypoint_drift.enabled);
+  EXPECT_TRUE(drift.keypoint_drift.remove_shared);
   EXPECT_EQ(drift.keypoint_drift.window, 500u);
   EXPECT_EQ(drift.keypoint_drift.min_residuals, 100u);
   EXPECT_EQ(drift.keypoint_drift.min_tracks, 20u);

@@ -26,9 +26,11 @@ struct Sequence {
 /// `n` world points 1.5–4 m in front of a camera that turns and steps between `frames`
 /// frames. Keypoint i of frame k is its point's projection plus a random walk (σ_d per step
 /// and axis) plus white noise (σ_w); p_cam is back-projected from that pixel at the true
-/// depth. A fraction `wrong` of the matches of each step point at the wrong keypoint.
+/// depth. A fraction `wrong` of the matches of each step point at the wrong keypoint. With
+/// `sigma_shared` > 0 every keypoint also moves with a smooth field over the image that
+/// random-walks by up to σ_shared per step and axis (the same for neighbouring keypoints).
 Sequence sequence(std::size_t n, std::size_t frames, double sigma_w, double sigma_d, double wrong,
-                  std::uint64_t seed) {
+                  std::uint64_t seed, double sigma_shared = 0.0) {
   const camera::PinholeCamera camera(test::scene_intrinsics());
   core::RandomSource rng(seed);
   core::Pose step;
@@ -42,6 +44,8 @@ Sequence sequence(std::size_t n, std::size_t frames, double sigma_w, double sigm
   }
   Sequence s;
   std::vector<Vec2> walk(n, Vec2::Zero());
+  Vec2 shared = Vec2::Zero();  // the field's amplitudes
+  constexpr double kWavelengthPx = 400.0;
   core::Pose T_0_k;  // camera k in camera 0
   for (std::size_t k = 0; k < frames; ++k) {
     FrameFeatures f;
@@ -50,11 +54,16 @@ Sequence sequence(std::size_t n, std::size_t frames, double sigma_w, double sigm
       const Vec3 p = T_k_0.transform(points[i]);
       const std::optional<Vec2> seen = camera.project(p);
       Keypoint kp;
-      kp.pixel = *seen + walk[i] + Vec2(rng.normal(0.0, sigma_w), rng.normal(0.0, sigma_w));
+      const Vec2 field(shared.x() * std::sin(2.0 * M_PI * seen->x() / kWavelengthPx),
+                       shared.y() * std::cos(2.0 * M_PI * seen->y() / kWavelengthPx));
+      kp.pixel = *seen + walk[i] + field + Vec2(rng.normal(0.0, sigma_w), rng.normal(0.0, sigma_w));
       kp.p_cam = *camera.back_project(kp.pixel, p.z(), camera::RangeType::z_depth);
       kp.p_cam_covariance = Mat3::Identity() * 1e-4;
       f.keypoints.push_back(kp);
       walk[i] += Vec2(rng.normal(0.0, sigma_d), rng.normal(0.0, sigma_d));
+    }
+    if (sigma_shared > 0.0) {  // no draw otherwise: the other tests' sequences stay as they were
+      shared += Vec2(rng.normal(0.0, sigma_shared), rng.normal(0.0, sigma_shared));
     }
     s.frames.push_back(f);
     s.T_prev_cur.push_back(step);
@@ -75,13 +84,23 @@ Sequence sequence(std::size_t n, std::size_t frames, double sigma_w, double sigm
 
 /// σ_d estimated over 15 steps of 150 tracks; the motions handed to the estimator are off by
 /// a rotation of `motion_error` rad per axis (VRO's error).
+struct Drift {
+  double sigma_w = 0.3;
+  double sigma_d = 0.0;
+  double sigma_shared = 0.0;
+  bool remove_shared = false;
+};
+
 double estimate(double sigma_w, double sigma_d, double wrong, std::uint64_t seed,
-                double motion_error = 0.0) {
+                double motion_error = 0.0, const Drift& shared = {}) {
   const camera::PinholeCamera camera(test::scene_intrinsics());
   KeypointDriftConfig config;
   config.enabled = true;
+  config.remove_shared = shared.remove_shared;
   KeypointDriftEstimator estimator(config, 0.0);
-  const Sequence s = sequence(150, 16, sigma_w, sigma_d, wrong, seed);
+  // A pair of tracks is one residual: twice the steps fill the window.
+  const std::size_t frames = shared.remove_shared ? 31 : 16;
+  const Sequence s = sequence(150, frames, sigma_w, sigma_d, wrong, seed, shared.sigma_shared);
   core::RandomSource rng(seed + 1000);
   for (std::size_t k = 1; k < s.frames.size(); ++k) {
     core::Pose T = s.T_prev_cur[k - 1];
@@ -93,6 +112,10 @@ double estimate(double sigma_w, double sigma_d, double wrong, std::uint64_t seed
   // 14 steps of 150 tracks fill the window, but for the wrong matches the gate leaves out.
   EXPECT_GE(estimator.tracks(), wrong > 0.0 ? 1800u : 2000u);
   return estimator.sigma_px();
+}
+
+double estimate(const Drift& d, std::uint64_t seed) {
+  return estimate(d.sigma_w, d.sigma_d, 0.0, seed, 0.0, d);
 }
 
 TEST(KeypointDriftEstimator, RecoversTheSimulatedDriftWhateverTheWhiteNoise) {
@@ -108,6 +131,22 @@ TEST(KeypointDriftEstimator, RecoversTheSimulatedDriftWhateverTheWhiteNoise) {
   const double half = estimate(1.0, 0.5, 0.0, 5);
   EXPECT_GT(half, 0.2);
   EXPECT_LT(half, 0.55);
+}
+
+TEST(KeypointDriftEstimator, WithoutTheSharedPartADriftNeighboursShareIsNotTheLandmarks) {
+  // A smooth field that random-walks by 0.6 px per step reads as drift of each track; the
+  // differences of neighbouring tracks cancel it and keep the independent 0.2 px.
+  const Drift field{0.3, 0.2, 0.6, false};
+  Drift removed = field;
+  removed.remove_shared = true;
+  for (const std::uint64_t seed : {5u, 7u}) {
+    EXPECT_GT(estimate(field, seed), 0.3) << "seed " << seed;
+    EXPECT_NEAR(estimate(removed, seed), 0.2, 0.07) << "seed " << seed;
+  }
+  // Without a field the differences measure the same drift, and white noise as none.
+  EXPECT_NEAR(estimate(Drift{0.3, 0.2, 0.0, true}, 5), 0.2, 0.07);
+  EXPECT_LT(estimate(Drift{0.3, 0.0, 0.0, true}, 3), 0.05);
+  EXPECT_EQ(estimate(Drift{1.0, 0.0, 0.0, true}, 4), 0.0);
 }
 
 TEST(KeypointDriftEstimator, TheMotionsAreRefittedOnTheTracks) {

@@ -207,6 +207,7 @@ void visit_fields(Visitor& v, Config& c) {
     v.integer("landmark_drift_min_residuals", d.min_residuals, std::size_t{1}, kMaxCount);
     v.integer("landmark_drift_min_tracks", d.min_tracks, std::size_t{4}, kMaxCount);
     v.number("landmark_drift_max_px", d.max_sigma_px, 1e-6, 100.0);
+    v.flag("landmark_drift_remove_shared", d.remove_shared);
     v.integer("update_iterations", e.update.max_iterations, std::size_t{1}, std::size_t{100});
     v.number("update_step_tolerance", e.update.step_tolerance, 0.0, 1.0);
   });

@@ -5,6 +5,8 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "ekfslam/core/chi_square.hpp"
 #include "ekfslam/core/error.hpp"
@@ -34,11 +36,36 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kVarianceOfEstimate = 1.5;
 constexpr double kLowerBoundSigmas = 2.0;
 
-/// |to − π(T_to_from p_from)|², or +∞ when the point does not project into `to`'s camera.
+/// to − π(T_to_from p_from), or +∞ when the point does not project into `to`'s camera.
+Vec2 residual(const Keypoint& from, const Keypoint& to, const core::Pose& T_to_from,
+              const camera::PinholeCamera& camera) {
+  const std::optional<Vec2> predicted = camera.project(T_to_from.transform(from.p_cam));
+  return predicted ? Vec2(to.pixel - *predicted) : Vec2::Constant(kInfinity);
+}
+
 double residual_sq(const Keypoint& from, const Keypoint& to, const core::Pose& T_to_from,
                    const camera::PinholeCamera& camera) {
-  const std::optional<Vec2> predicted = camera.project(T_to_from.transform(from.p_cam));
-  return predicted ? (to.pixel - *predicted).squaredNorm() : kInfinity;
+  return residual(from, to, T_to_from, camera).squaredNorm();
+}
+
+/// Each index of `pixels` with its nearest one: nearest pairs first, each index in one pair.
+std::vector<std::pair<std::size_t, std::size_t>> neighbour_pairs(const std::vector<Vec2>& pixels) {
+  std::vector<std::tuple<double, std::size_t, std::size_t>> all;
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    for (std::size_t j = i + 1; j < pixels.size(); ++j) {
+      all.emplace_back((pixels[i] - pixels[j]).squaredNorm(), i, j);
+    }
+  }
+  std::sort(all.begin(), all.end());
+  std::vector<bool> used(pixels.size(), false);
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (const auto& [d2, i, j] : all) {
+    if (!used[i] && !used[j]) {
+      used[i] = used[j] = true;
+      pairs.emplace_back(i, j);
+    }
+  }
+  return pairs;
 }
 
 /// T_from_to refitted on the pairs (from[i], to[i]) from `T_init`.
@@ -71,7 +98,8 @@ bool same_keypoints(std::span<const Keypoint> x, std::span<const Keypoint> y) {
 TrackResiduals three_frame_residuals(std::span<const Keypoint> a, std::span<const Keypoint> b,
                                      std::span<const Keypoint> c, std::span<const Track> tracks,
                                      const core::Pose& T_ab, const core::Pose& T_bc,
-                                     const camera::PinholeCamera& camera, std::size_t min_tracks) {
+                                     const camera::PinholeCamera& camera, std::size_t min_tracks,
+                                     bool remove_shared) {
   for (const Track& t : tracks) {
     if (t.a >= a.size() || t.b >= b.size() || t.c >= c.size()) {
       throw std::invalid_argument("three_frame_residuals: track index out of range");
@@ -118,10 +146,27 @@ TrackResiduals three_frame_residuals(std::span<const Keypoint> a, std::span<cons
   const core::Pose T_ba_fit = core::inverse(*ab);
   const core::Pose T_cb_fit = core::inverse(*bc);
   const core::Pose T_ca_fit = core::inverse(*ac);
+  std::vector<Vec2> ab_residuals, bc_residuals, ac_residuals, pixels;
   for (std::size_t i = 0; i < n; ++i) {
-    out.lag1.push_back(scale * residual_sq(*pa[i], *pb[i], T_ba_fit, camera));
-    out.lag1.push_back(scale * residual_sq(*pb[i], *pc[i], T_cb_fit, camera));
-    out.lag2.push_back(scale * residual_sq(*pa[i], *pc[i], T_ca_fit, camera));
+    ab_residuals.push_back(residual(*pa[i], *pb[i], T_ba_fit, camera));
+    bc_residuals.push_back(residual(*pb[i], *pc[i], T_cb_fit, camera));
+    ac_residuals.push_back(residual(*pa[i], *pc[i], T_ca_fit, camera));
+    pixels.push_back(pc[i]->pixel);
+  }
+  const auto add = [&](const Vec2& ab, const Vec2& bc, const Vec2& ac) {
+    out.lag1.push_back(scale * ab.squaredNorm());
+    out.lag1.push_back(scale * bc.squaredNorm());
+    out.lag2.push_back(scale * ac.squaredNorm());
+  };
+  if (!remove_shared) {
+    for (std::size_t i = 0; i < n; ++i) {
+      add(ab_residuals[i], bc_residuals[i], ac_residuals[i]);
+    }
+    return out;
+  }
+  for (const auto& [i, j] : neighbour_pairs(pixels)) {
+    add(ab_residuals[i] - ab_residuals[j], bc_residuals[i] - bc_residuals[j],
+        ac_residuals[i] - ac_residuals[j]);
   }
   return out;
 }
@@ -153,8 +198,9 @@ void KeypointDriftEstimator::add(const FrameFeatures& previous, const FrameFeatu
         tracks.push_back({match_in_a_[m.previous], m.previous, m.current});
       }
     }
-    const TrackResiduals r = three_frame_residuals(a_, b_, current.keypoints, tracks, T_ab_,
-                                                   T_prev_cur, camera, config_.min_tracks);
+    const TrackResiduals r =
+        three_frame_residuals(a_, b_, current.keypoints, tracks, T_ab_, T_prev_cur, camera,
+                              config_.min_tracks, config_.remove_shared);
     lag1_.add(r.lag1);
     lag2_.add(r.lag2);
     if (!r.lag2.empty() && lag2_.size() >= config_.min_residuals) {
@@ -163,8 +209,10 @@ void KeypointDriftEstimator::add(const FrameFeatures& previous, const FrameFeatu
       const double n = static_cast<double>(lag2_.size());
       const double standard_error =
           std::sqrt(kVarianceOfEstimate * (v1 * v1 / (2.0 * n) + v2 * v2 / n));
-      sigma_px_ = std::min(std::sqrt(std::max(v2 - v1 - kLowerBoundSigmas * standard_error, 0.0)),
-                           config_.max_sigma_px);
+      // A difference of two tracks holds each one's drift: twice the variance.
+      const double per_track = config_.remove_shared ? 0.5 : 1.0;
+      const double drift_sq = per_track * (v2 - v1 - kLowerBoundSigmas * standard_error);
+      sigma_px_ = std::min(std::sqrt(std::max(drift_sq, 0.0)), config_.max_sigma_px);
     }
   }
   a_ = previous.keypoints;

@@ -20,6 +20,13 @@
 // lower confidence bound, v₂ − v₁ − 2 SE (see keypoint_drift.cpp), so that the noise of the
 // difference does not read as drift. The estimate depends on the frames and VRO's motions
 // only, never on the filter's map.
+//
+// With `remove_shared`, the residuals are those of differences between neighbouring tracks:
+// each track is paired with its nearest one in frame k (greedily, nearest pairs first, each
+// track in one pair), and the pair's residual vectors are subtracted. A part of the drift
+// that neighbouring keypoints share (a smooth field over the image: on 7-Scenes most of it)
+// cancels, and so does not read as the landmarks' drift; the white and the independent parts
+// double, so σ_d² = (v₂ − v₁) / 2.
 
 #include <cstddef>
 #include <span>
@@ -38,13 +45,15 @@ struct KeypointDriftConfig {
   std::size_t min_residuals = 300;  ///< before this many tracks, the configured σ_d holds
   std::size_t min_tracks = 12;      ///< fewer tracks in a step: the step is not used
   double max_sigma_px = 2.0;
+  bool remove_shared = false;  ///< true: from differences of neighbouring tracks (above)
 };
 
 /// Throws ConfigError naming the field when a value is out of range.
 void validate(const KeypointDriftConfig& config);
 
 /// The squared residuals of one step's three-frame tracks (see above), after the refits and
-/// the 2n / (2n − 6) scaling: `lag1` holds two per track, `lag2` one.
+/// the 2n / (2n − 6) scaling: `lag1` holds two per track (per pair of neighbouring tracks
+/// with `remove_shared`), `lag2` one.
 struct TrackResiduals {
   std::vector<double> lag1;
   std::vector<double> lag2;
@@ -63,7 +72,8 @@ struct Track {
 TrackResiduals three_frame_residuals(std::span<const Keypoint> a, std::span<const Keypoint> b,
                                      std::span<const Keypoint> c, std::span<const Track> tracks,
                                      const core::Pose& T_ab, const core::Pose& T_bc,
-                                     const camera::PinholeCamera& camera, std::size_t min_tracks);
+                                     const camera::PinholeCamera& camera, std::size_t min_tracks,
+                                     bool remove_shared = false);
 
 class KeypointDriftEstimator {
  public:
