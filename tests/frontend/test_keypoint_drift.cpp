@@ -165,6 +165,7 @@ TEST(KeypointDriftEstimator, BreaksTheChainWhenTheReferenceChanges) {
   const camera::PinholeCamera camera(test::scene_intrinsics());
   KeypointDriftConfig config;
   config.enabled = true;
+  config.remove_shared = false;  // a residual per track
   config.min_residuals = 10;
   KeypointDriftEstimator estimator(config, 0.4);
   const Sequence s = sequence(50, 4, 0.3, 0.0, 0.0, 1);
@@ -179,7 +180,9 @@ TEST(KeypointDriftEstimator, BreaksTheChainWhenTheReferenceChanges) {
 
 TEST(KeypointDriftEstimator, DisabledKeepsTheConfiguredDrift) {
   const camera::PinholeCamera camera(test::scene_intrinsics());
-  KeypointDriftEstimator estimator({}, 0.2);  // off by default
+  KeypointDriftConfig config;
+  config.enabled = false;  // as config/paper.yaml
+  KeypointDriftEstimator estimator(config, 0.2);
   const Sequence s = sequence(50, 5, 0.3, 1.0, 0.0, 1);
   for (std::size_t k = 1; k < s.frames.size(); ++k) {
     estimator.add(s.frames[k - 1], s.frames[k], s.matches, s.T_prev_cur[k - 1], camera);

@@ -56,17 +56,20 @@ TEST(OdometryChain, DistanceIsTheMahalanobisDistanceOverBothCovariances) {
 /// A camera that stands still while every keypoint's pixel creeps by `drift_px` per frame
 /// to the right, its 3-D point unchanged: VRO (3-D to 3-D) measures no motion, the pixel
 /// observations of the map a slow yaw. Returns the final estimated yaw error [rad] and the
-/// number of resets with reason "odometry". `measure_drift`: the keypoints' drift measured
-/// online (frontend/keypoint_drift.hpp).
+/// number of resets with reason "odometry". `drift`: the keypoints' drift fixed at 0, or
+/// measured online (frontend/keypoint_drift.hpp) per track or without the part neighbouring
+/// tracks share.
+enum class Drift { fixed, per_track, shared_removed };
 std::pair<double, int> creeping_pixels(bool odometry_check, double drift_px,
-                                       bool measure_drift = false) {
+                                       Drift drift = Drift::fixed) {
   const sim::FeatureScene scene{sim::FeatureSceneConfig{}};
   EkfSlamConfig config;
   config.odometry_check = odometry_check;
   config.consistency.min_tracked_steps = 10000;  // no NIS test: only the odometry check
   // The creep is a drift along every track, which the measured drift discounts: without it,
   // the map pulls as hard as it can.
-  config.keypoint_drift.enabled = measure_drift;
+  config.keypoint_drift.enabled = drift != Drift::fixed;
+  config.keypoint_drift.remove_shared = drift == Drift::shared_removed;
   EkfSlamEstimator ekf({}, config, scene.true_pose(0), 3, /*with_reset=*/true);
   core::RandomSource noise(21);
   int odometry_resets = 0;
@@ -100,9 +103,15 @@ TEST(EkfWithMeasuredDrift, TheMapPullsLessWhenItsKeypointsCreep) {
   // it (its lower confidence bound next to the scene's 1 px of white noise): the map's
   // features random-walk, so they pull the pose less (0.059 → 0.041 rad when written).
   const auto [fixed_error, fixed_resets] = creeping_pixels(false, 0.5);
-  const auto [measured_error, measured_resets] = creeping_pixels(false, 0.5, true);
+  const auto [measured_error, measured_resets] = creeping_pixels(false, 0.5, Drift::per_track);
   EXPECT_EQ(measured_resets, 0);
   EXPECT_LT(measured_error, 0.8 * fixed_error);
+  // Every keypoint creeps alike: the differences of neighbouring tracks (the default) read
+  // that as no drift of the landmarks, so the map pulls as if fixed; here only the odometry
+  // check (above) keeps the pose.
+  const auto [shared_error, shared_resets] = creeping_pixels(false, 0.5, Drift::shared_removed);
+  EXPECT_EQ(shared_resets, 0);
+  EXPECT_GT(shared_error, 0.9 * fixed_error);
 }
 
 }  // namespace
