@@ -49,9 +49,8 @@ TEST(Presets, PaperSwitchesEveryExtensionOff) {
   EXPECT_EQ(defaults.method.ekf.frame, pipeline::FilterFrame::robocentric);
   EXPECT_FALSE(ekf.keypoint_noise.enabled);
   EXPECT_TRUE(defaults.method.ekf.keypoint_noise.enabled);
-  EXPECT_FALSE(ekf.keypoint_drift.enabled);
+  EXPECT_FALSE(ekf.keypoint_drift.enabled);  // (off by default too)
   EXPECT_EQ(ekf.landmark_drift_px, 0.0);
-  EXPECT_TRUE(defaults.method.ekf.keypoint_drift.enabled);
   EXPECT_EQ(ekf.consistency.bounds, filter::ConsistencyBounds::paper);
   EXPECT_EQ(ekf.update.max_iterations, 1u);  // the EKF update (the default too)
   // The paper's parameters themselves are the defaults.

@@ -1,7 +1,7 @@
 #pragma once
 // The keypoints' drift along a track, measured online from VRO's matches over three frames
-// (beyond the paper, on by default since 2026-12-25, config/paper.yaml: off; docs/method.md, "The
-// keypoints' drift", and docs/consistency.md, "The drift measured on the sequence").
+// (beyond the paper, off by default; docs/method.md, "The keypoints' drift", and
+// docs/consistency.md, "The drift measured on the sequence").
 //
 // The filter's drift model (filter/landmark_drift.hpp, ekf.landmark_drift_px) lets a keypoint
 // re-detected frame after frame random-walk by σ_d pixels per step, on top of its white
@@ -40,7 +40,7 @@
 namespace ekfslam::frontend {
 
 struct KeypointDriftConfig {
-  bool enabled = true;              ///< false: σ_d stays the configured one (the paper: 0)
+  bool enabled = false;             ///< false: σ_d stays the configured one (the paper: 0)
   std::size_t window = 2000;        ///< three-frame tracks the variances are taken over
   std::size_t min_residuals = 300;  ///< before this many tracks, the configured σ_d holds
   std::size_t min_tracks = 12;      ///< fewer tracks in a step: the step is not used
