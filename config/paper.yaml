@@ -19,4 +19,3 @@ ekf:
   estimate_pixel_sigma: false  # R with σ = 1 px (default: σ measured online from VRO)
   shared_odometry: ignore      # Q = VRO's covariance as it is (SPEC §4.B)
   map_descriptor: first        # a feature keeps the descriptor of its initialization (SPEC §4.B)
-  estimate_landmark_drift: false  # fixed world points (SPEC §1; default: the keypoints' drift measured online)

@@ -82,14 +82,17 @@ Sequence sequence(std::size_t n, std::size_t frames, double sigma_w, double sigm
   return s;
 }
 
-/// σ_d estimated over 15 steps of 150 tracks; the motions handed to the estimator are off by
-/// a rotation of `motion_error` rad per axis (VRO's error).
+/// The drift of a sequence (above) and how it is measured.
 struct Drift {
   double sigma_w = 0.3;
   double sigma_d = 0.0;
   double sigma_shared = 0.0;
   bool remove_shared = false;
 };
+
+/// σ_d estimated over 15 steps of 150 tracks (30 steps with `remove_shared`: 75 pairs each);
+/// the motions handed to the estimator are off by a rotation of `motion_error` rad per axis
+/// (VRO's error).
 
 double estimate(double sigma_w, double sigma_d, double wrong, std::uint64_t seed,
                 double motion_error = 0.0, const Drift& shared = {}) {
@@ -201,7 +204,7 @@ TEST(ThreeFrameResiduals, TooFewTracksGiveNoneAndBadIndicesThrow) {
   const auto residuals = [&](std::size_t min_tracks) {
     return three_frame_residuals(s.frames[0].keypoints, s.frames[1].keypoints,
                                  s.frames[2].keypoints, tracks, s.T_prev_cur[0], s.T_prev_cur[1],
-                                 camera, min_tracks);
+                                 camera, min_tracks, /*remove_shared=*/false);
   };
   const TrackResiduals r = residuals(12);
   EXPECT_EQ(r.lag1.size(), 40u);

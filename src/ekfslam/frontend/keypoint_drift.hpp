@@ -73,7 +73,7 @@ TrackResiduals three_frame_residuals(std::span<const Keypoint> a, std::span<cons
                                      std::span<const Keypoint> c, std::span<const Track> tracks,
                                      const core::Pose& T_ab, const core::Pose& T_bc,
                                      const camera::PinholeCamera& camera, std::size_t min_tracks,
-                                     bool remove_shared = false);
+                                     bool remove_shared);
 
 class KeypointDriftEstimator {
  public:
