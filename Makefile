@@ -36,7 +36,8 @@ test: test-deps build
 
 # Every test under AddressSanitizer + UndefinedBehaviorSanitizer, in its own build folder:
 # -O1 with assertions on (Eigen's bounds checks included), without the benchmarks; -g1 (line
-# tables: the reports keep file:line) because full -g made the folder several GB and CI's disk ran out.
+# tables: the reports keep file:line): with -g an object is 4.5x larger and CI's disk ran out
+# linking them (build-asan/ holds 1.9 GB with -g1).
 test-asan: deps
 	@cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
 	  -DEKFSLAM_SANITIZE=ON -DEKFSLAM_BUILD_BENCH=OFF --log-level=WARNING $(CMAKE_FLAGS)
