@@ -92,18 +92,17 @@ struct Drift {
 
 /// σ_d estimated over 15 steps of 150 tracks (30 steps with `remove_shared`: 75 pairs each);
 /// the motions handed to the estimator are off by a rotation of `motion_error` rad per axis
-/// (VRO's error).
-
+/// (VRO's error); `drift` adds the shared field and says how σ_d is measured.
 double estimate(double sigma_w, double sigma_d, double wrong, std::uint64_t seed,
-                double motion_error = 0.0, const Drift& shared = {}) {
+                double motion_error = 0.0, const Drift& drift = {}) {
   const camera::PinholeCamera camera(test::scene_intrinsics());
   KeypointDriftConfig config;
   config.enabled = true;
-  config.remove_shared = shared.remove_shared;
+  config.remove_shared = drift.remove_shared;
   KeypointDriftEstimator estimator(config, 0.0);
   // A pair of tracks is one residual: twice the steps fill the window.
-  const std::size_t frames = shared.remove_shared ? 31 : 16;
-  const Sequence s = sequence(150, frames, sigma_w, sigma_d, wrong, seed, shared.sigma_shared);
+  const std::size_t frames = drift.remove_shared ? 31 : 16;
+  const Sequence s = sequence(150, frames, sigma_w, sigma_d, wrong, seed, drift.sigma_shared);
   core::RandomSource rng(seed + 1000);
   for (std::size_t k = 1; k < s.frames.size(); ++k) {
     core::Pose T = s.T_prev_cur[k - 1];
